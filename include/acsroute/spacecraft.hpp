@@ -1,0 +1,32 @@
+#pragma once
+/// @file spacecraft.hpp
+/// The satellite: inertia, body-fixed push-broom camera, reaction wheels. Layer: models.
+
+#include <Eigen/Dense>
+
+namespace acsroute {
+
+/// Push-broom camera rigidly fixed to the body (paper sec. 1.2-1.3).
+struct Camera {
+  double focal_length = 6.0;     ///< [m] f
+  double image_velocity = 0.05;  ///< [m/s] V, required speed of the central image point along -y_C
+  /// R_BC (the paper's G): camera components to body components. Camera x is the boresight.
+  Eigen::Matrix3d R_BC = Eigen::Matrix3d::Identity();
+};
+
+/// Reaction wheels, one per body axis (per-wheel limits).
+struct Wheels {
+  double max_torque = 1e-3;    ///< [N m] M0, largest torque a wheel delivers
+  double min_torque = 1e-7;    ///< [N m] smallest torque a wheel can realise (deadband)
+  double max_momentum = 0.05;  ///< [N m s] wheel momentum capacity
+};
+
+struct Spacecraft {
+  /// [kg m^2] inertia tensor about the centre of mass in B (symmetric positive definite). The
+  /// paper calls B principal but gives small products of inertia; we keep J as given.
+  Eigen::Matrix3d J_B = Eigen::Vector3d(0.7, 0.579, 0.5).asDiagonal();
+  Camera camera;
+  Wheels wheels;
+};
+
+}  // namespace acsroute

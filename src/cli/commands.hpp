@@ -1,0 +1,22 @@
+#pragma once
+// CLI front end: one options struct + Setup/Run pair per subcommand. The CLI only parses
+// arguments and calls the library.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace acsroute::cli {
+
+/// Process exit codes, as grep does: 0 success / feasible, 1 infeasible / geometry failure,
+/// 2 bad input or failure.
+enum ExitCode : int { kOk = 0, kInfeasible = 1, kBadInput = 2 };
+
+struct ReferenceOptions {
+  std::string scenario;
+  bool json = false;
+  std::string csv;
+};
+void SetupReference(CLI::App& app, ReferenceOptions& opt);
+int RunReference(const ReferenceOptions& opt);
+
+}  // namespace acsroute::cli

@@ -1,0 +1,37 @@
+// acsroute command-line entry point.
+#include <fmt/format.h>
+
+#include <exception>
+
+#include "acsroute/input_error.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace acsroute::cli;
+  CLI::App app{
+      "acsroute: route-imaging feasibility and ACS design sizing for push-broom Earth-observation "
+      "satellites (Mashtakov & Tkachev, Keldysh preprint 18, 2016)"};
+  app.set_version_flag("--version", "acsroute 0.1.0");
+  app.require_subcommand(1);
+
+  ReferenceOptions ref;
+  SetupReference(*app.add_subcommand("reference",
+                                     "synthesise the reference attitude motion (paper sec. 2)"),
+                 ref);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kBadInput;
+  }
+  try {
+    if (app.got_subcommand("reference")) return RunReference(ref);
+  } catch (const acsroute::InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kBadInput;
+  }
+  return kBadInput;
+}
