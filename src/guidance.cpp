@@ -80,12 +80,16 @@ ReferenceGenerator::ReferenceGenerator(const EarthModel& earth, const Orbit& orb
                                        const Camera& camera, const Route& route)
     : earth_(earth), orbit_(orbit), camera_(camera), route_(route) {}
 
-double ReferenceGenerator::PDot(double t, double p) const {
+double ReferenceGenerator::PDot(double t, double p) const { return Rates(t, p).p_dot; }
+
+ReferenceGenerator::PRates ReferenceGenerator::Rates(double t, double p) const {
   const RouteJet rj = route_.Evaluate(p);
   const Geometry<0> g = EvalGeometry<0>(rj, orbit_.PositionJet<0>(t),
                                         earth_.GreenwichAngleJet<0>(t), Jet<0>::Constant(p));
   // End of sec. 2: p' = rho V / (f (N tau, e2)).
-  return g.range.value() * camera_.image_velocity / (camera_.focal_length * g.tau_e2.value());
+  const double p_dot =
+      g.range.value() * camera_.image_velocity / (camera_.focal_length * g.tau_e2.value());
+  return {p_dot, rj.c[1].norm() * p_dot};
 }
 
 ReferenceSample ReferenceGenerator::Evaluate(double t, double p) const {
@@ -210,10 +214,6 @@ std::optional<GeometryFailure> CheckSample(const ReferenceSample& s, const Refer
   return std::nullopt;
 }
 
-struct Rates {
-  double p_dot, speed;  // [1/s], [m/s] ground speed of the target along the route
-};
-
 }  // namespace
 
 ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen,
@@ -229,10 +229,7 @@ ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen,
   const double span = until_end ? gen.orbit().period() : o.duration;
   const auto n_samples = static_cast<long>(std::floor(span / o.sample_interval + 1e-9)) + 1;
 
-  auto rates = [&](double t, double p) {
-    const double pd = gen.PDot(t, p);
-    return Rates{pd, route.Tangent(p).norm() * pd};
-  };
+  auto rates = [&](double t, double p) { return gen.Rates(t, p); };
   auto fail_rate = [&](double t, double p) {
     GeometryFailure f{GeometryFailureKind::kDegenerateTangent, t, p, 0.0, kDegenerateSinZeta,
                       fmt::format("(N tau, e2) ~ 0 at t = {:.3f} s, p = {:.9g}: p-equation "
@@ -241,6 +238,8 @@ ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen,
     return f;
   };
 
+  traj.samples.reserve(static_cast<std::size_t>(std::min<long>(n_samples, 1L << 22)));
+  traj.nodes.reserve(traj.samples.capacity() * n_sub);
   double t = o.t_start, p = route.p_begin(), length = 0.0;
   for (long i = 0; i < n_samples; ++i) {
     t = o.t_start + i * o.sample_interval;  // no accumulated rounding in the sample times
@@ -266,10 +265,12 @@ ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen,
     bool ok = true;
     for (int j = 0; j < n_sub && ok; ++j) {
       const double tj = t + j * h;
-      const Rates k1 = rates(tj, p);
-      const Rates k2 = rates(tj + h / 2, p + h / 2 * k1.p_dot);
-      const Rates k3 = rates(tj + h / 2, p + h / 2 * k2.p_dot);
-      const Rates k4 = rates(tj + h, p + h * k3.p_dot);
+      // The first stage at a sample is the sample's own p' (same t, same p).
+      const ReferenceGenerator::PRates k1 =
+          j == 0 ? ReferenceGenerator::PRates{s.p_dot, s.tangent_I.norm() * s.p_dot} : rates(tj, p);
+      const ReferenceGenerator::PRates k2 = rates(tj + h / 2, p + h / 2 * k1.p_dot);
+      const ReferenceGenerator::PRates k3 = rates(tj + h / 2, p + h / 2 * k2.p_dot);
+      const ReferenceGenerator::PRates k4 = rates(tj + h, p + h * k3.p_dot);
       const double dp = h / 6 * (k1.p_dot + 2 * k2.p_dot + 2 * k3.p_dot + k4.p_dot);
       if (!std::isfinite(dp)) {
         traj.failure = fail_rate(tj, p);

@@ -88,6 +88,11 @@ class ReferenceGenerator {
 
   /// dp/dt = rho V / (f (N tau, e2)) at (t, p) [1/s]. Cheap (no derivatives beyond tau).
   double PDot(double t, double p) const;
+  /// p' [1/s] and the target's ground speed along the route |dp_EoT/dt| = |tau| p' [m/s].
+  struct PRates {
+    double p_dot, speed;
+  };
+  PRates Rates(double t, double p) const;
   /// The full reference at (t, p): attitude, rate and its derivative, geometry, residual.
   ReferenceSample Evaluate(double t, double p) const;
 

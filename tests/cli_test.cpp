@@ -1,0 +1,132 @@
+// End-to-end tests of the acsroute executable: exit codes, JSON keys, CSV output, error messages.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+struct RunResult {
+  int code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+RunResult RunCli(const std::string& args) {
+  const std::filesystem::path err_file =
+      std::filesystem::temp_directory_path() / ("acsroute_cli_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(ACSROUTE_CLI_PATH) + " " + args + " 2>" + err_file.string();
+  RunResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+const std::string kSrc = ACSROUTE_SOURCE_DIR;
+
+TEST(Cli, ReferenceJsonOnPaperScenarioMeetsTheResidualTarget) {
+  const RunResult r = RunCli("reference " + kSrc + "/scenarios/paper-l1000.json --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"duration_s", "route_length_m", "max_off_nadir_deg", "min_sin_zeta",
+                          "max_reference_rate_rad_s", "max_image_velocity_residual_m_s", "samples",
+                          "geometry_ok", "geometry_failure"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["samples"], 3001);
+  EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), 300.0);
+  // Done criterion of the foundation issue: residual of constraints (2) below 1e-9 V.
+  EXPECT_LT(j["max_image_velocity_residual_m_s"].get<double>(), 1e-9 * 0.05);
+  EXPECT_TRUE(j["geometry_ok"].get<bool>());
+  EXPECT_TRUE(j["geometry_failure"].is_null());
+  EXPECT_LE(j["max_off_nadir_deg"].get<double>(), 45.0);
+}
+
+TEST(Cli, ReferenceCsvHasHeaderAndOneRowPerSample) {
+  const std::filesystem::path csv =
+      std::filesystem::temp_directory_path() / ("acsroute_ref_" + std::to_string(::getpid()) + ".csv");
+  const RunResult r = RunCli("reference " + kSrc + "/scenarios/paper-l1000.json --csv " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t_s,p,lat_deg,lon_deg,q_IR_w,q_IR_x,q_IR_y,q_IR_z,w_IR_R_x_rad_s", 0), 0u);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_EQ(line.find("nan"), std::string::npos);
+  }
+  EXPECT_EQ(rows, 3001);
+  EXPECT_FALSE(std::filesystem::exists(csv.string() + ".partial"));
+  std::filesystem::remove(csv);
+}
+
+TEST(Cli, UnwritableCsvIsExitCode2WithoutPartialFile) {
+  const RunResult r =
+      RunCli("reference " + kSrc + "/scenarios/paper-l1000.json --csv /nonexistent-dir/x.csv");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/nonexistent-dir/x.csv: cannot open file for writing"), std::string::npos)
+      << r.err;
+}
+
+TEST(Cli, MissingScenarioIsExitCode2AndNamesTheFile) {
+  const RunResult r = RunCli("reference /nonexistent/scenario.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/scenario.json"), std::string::npos) << r.err;
+}
+
+TEST(Cli, BadScenarioValueIsExitCode2WithJsonPath) {
+  const std::filesystem::path bad =
+      std::filesystem::temp_directory_path() / ("acsroute_bad_" + std::to_string(::getpid()) + ".json");
+  {
+    std::ifstream in(kSrc + "/scenarios/paper-l1000.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    j["satellite"]["camera"]["focal_length_m"] = -6.0;
+    std::ofstream(bad) << j.dump(2);
+  }
+  const RunResult r = RunCli("reference " + bad.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("satellite.camera.focal_length_m"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  std::filesystem::remove(bad);
+}
+
+TEST(Cli, GeometryFailureIsExitCode1WithKindTimeAndParameter) {
+  const std::filesystem::path f =
+      std::filesystem::temp_directory_path() / ("acsroute_geo_" + std::to_string(::getpid()) + ".json");
+  {
+    std::ifstream in(kSrc + "/scenarios/paper-l1000.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    j["limits"]["max_off_nadir_deg"] = 20.0;  // the paper span starts ~29 deg off nadir
+    std::ofstream(f) << j.dump(2);
+  }
+  const RunResult r = RunCli("reference " + f.string() + " --json");
+  EXPECT_EQ(r.code, 1) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["geometry_ok"].get<bool>());
+  EXPECT_EQ(j["geometry_failure"]["kind"], "off_nadir_above_limit");
+  EXPECT_DOUBLE_EQ(j["geometry_failure"]["t_s"].get<double>(), 0.0);
+  EXPECT_TRUE(j["geometry_failure"]["p"].is_number());
+  std::filesystem::remove(f);
+}
+
+TEST(Cli, UnknownSubcommandOrOptionIsExitCode2) {
+  EXPECT_EQ(RunCli("frobnicate").code, 2);
+  EXPECT_EQ(RunCli("reference " + kSrc + "/scenarios/paper-l1000.json --bogus").code, 2);
+  EXPECT_EQ(RunCli("--help").code, 0);
+}
+
+}  // namespace
