@@ -25,7 +25,10 @@ Geodetic CartesianToGeodetic(const Ellipsoid& ell, const Eigen::Vector3d& p) {
   const double rxy = std::hypot(p.x(), p.y());
   Geodetic g;
   g.lon = std::atan2(p.y(), p.x());
-  if (rxy < 1e-9 * a) {  // on the polar axis: latitude is +-90 deg exactly
+  // On the polar axis: latitude is +-90 deg exactly. The threshold must be far below a: a point
+  // rxy off the axis has |lat| = 90 deg - ~rxy/a, so only rxy < 1e-17 a keeps this exact to
+  // rounding (1e-9 a returned +-90 deg for points up to 6 mm, i.e. 1e-9 rad, from the axis).
+  if (rxy < 1e-17 * a) {
     g.lat = p.z() >= 0 ? M_PI / 2 : -M_PI / 2;
     g.h = std::abs(p.z()) - b;
     return g;
@@ -55,15 +58,20 @@ Eigen::Vector3d SurfaceNormal(const Ellipsoid& ell, const Eigen::Vector3d& p) {
 
 std::string RayHit::KindName() const {
   switch (kind) {
-    case Kind::kHit: return "hit";
-    case Kind::kTangent: return "tangent";
-    case Kind::kMiss: return "miss";
-    case Kind::kInside: return "origin inside";
+    case Kind::kHit:
+      return "hit";
+    case Kind::kTangent:
+      return "tangent";
+    case Kind::kMiss:
+      return "miss";
+    case Kind::kInside:
+      return "origin inside";
   }
   return "unknown";
 }
 
-RayHit IntersectRay(const Ellipsoid& ell, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) {
+RayHit IntersectRay(const Ellipsoid& ell, const Eigen::Vector3d& origin,
+                    const Eigen::Vector3d& dir) {
   RayHit hit;
   const double n = dir.norm();
   if (!(n > 0.0) || !std::isfinite(n)) return hit;  // degenerate direction: no ray, a miss

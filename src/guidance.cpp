@@ -1,8 +1,9 @@
 #include "acsroute/guidance.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <stdexcept>
 
 namespace acsroute {
@@ -20,7 +21,7 @@ struct Geometry {
   VJet<K> rho;        // line of sight p_ST_I = N r_p - r_s
   Jet<K> range;       // |rho|
   VJet<K> e1, e2, e3;
-  Jet<K> tau_e2;      // (N tau, e2) = |N tau| sin(zeta) >= 0
+  Jet<K> tau_e2;  // (N tau, e2) = |N tau| sin(zeta) >= 0
 };
 
 /// Evaluates eq. (4) on series: route jet in p composed with p(t), Earth rotation and orbit as
@@ -50,11 +51,16 @@ double SinZeta(const Eigen::Vector3d& e1, const Eigen::Vector3d& tangent) {
 
 std::string GeometryFailureName(GeometryFailureKind kind) {
   switch (kind) {
-    case GeometryFailureKind::kNotVisible: return "not_visible";
-    case GeometryFailureKind::kDegenerateTangent: return "degenerate_tangent";
-    case GeometryFailureKind::kSinZetaBelowLimit: return "sin_zeta_below_limit";
-    case GeometryFailureKind::kOffNadirAboveLimit: return "off_nadir_above_limit";
-    case GeometryFailureKind::kRouteEnded: return "route_ended";
+    case GeometryFailureKind::kNotVisible:
+      return "not_visible";
+    case GeometryFailureKind::kDegenerateTangent:
+      return "degenerate_tangent";
+    case GeometryFailureKind::kSinZetaBelowLimit:
+      return "sin_zeta_below_limit";
+    case GeometryFailureKind::kOffNadirAboveLimit:
+      return "off_nadir_above_limit";
+    case GeometryFailureKind::kRouteEnded:
+      return "route_ended";
   }
   return "unknown";
 }
@@ -105,7 +111,8 @@ ReferenceSample ReferenceGenerator::Evaluate(double t, double p) const {
   s.v_IoS_I = sat.c[1];
 
   // Order 0 first: its geometry decides whether the higher orders are meaningful.
-  const Geometry<0> g0 = EvalGeometry<0>(rj, Truncate<0>(sat), Truncate<0>(theta), Jet<0>::Constant(p));
+  const Geometry<0> g0 =
+      EvalGeometry<0>(rj, Truncate<0>(sat), Truncate<0>(theta), Jet<0>::Constant(p));
   const Eigen::Vector3d e1 = g0.e1.value();
   s.range = g0.range.value();
   s.tangent_I = g0.tangent_I.value();
@@ -153,8 +160,9 @@ ReferenceSample ReferenceGenerator::Evaluate(double t, double p) const {
   const Eigen::Vector3d v_rel =
       earth_.w_IE_I().cross(g.r_I.c[0]) - s.v_IoS_I - w_IR_I.cross(s.p_ST_I);
   const double k = camera_.focal_length / s.range;
-  s.image_velocity_residual = std::max(std::abs(k * v_rel.dot(s.R_IR.col(1)) + camera_.image_velocity),
-                                       std::abs(k * v_rel.dot(s.R_IR.col(2))));
+  s.image_velocity_residual =
+      std::max(std::abs(k * v_rel.dot(s.R_IR.col(1)) + camera_.image_velocity),
+               std::abs(k * v_rel.dot(s.R_IR.col(2))));
   return s;
 }
 
@@ -216,8 +224,7 @@ std::optional<GeometryFailure> CheckSample(const ReferenceSample& s, const Refer
 
 }  // namespace
 
-ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen,
-                                        const ReferenceOptions& o) {
+ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen, const ReferenceOptions& o) {
   o.Validate();
   ReferenceTrajectory traj;
   const Route& route = gen.route();
@@ -231,7 +238,11 @@ ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen,
 
   auto rates = [&](double t, double p) { return gen.Rates(t, p); };
   auto fail_rate = [&](double t, double p) {
-    GeometryFailure f{GeometryFailureKind::kDegenerateTangent, t, p, 0.0, kDegenerateSinZeta,
+    GeometryFailure f{GeometryFailureKind::kDegenerateTangent,
+                      t,
+                      p,
+                      0.0,
+                      kDegenerateSinZeta,
                       fmt::format("(N tau, e2) ~ 0 at t = {:.3f} s, p = {:.9g}: p-equation "
                                   "singular",
                                   t, p)};
@@ -246,7 +257,11 @@ ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen,
     if (p > route.p_end()) {
       if (!until_end)
         traj.failure = GeometryFailure{
-            GeometryFailureKind::kRouteEnded, t, p, p, route.p_end(),
+            GeometryFailureKind::kRouteEnded,
+            t,
+            p,
+            p,
+            route.p_end(),
             fmt::format("route ended at t = {:.3f} s (p = {:.9g} > p_end = {:.9g}) before the "
                         "requested duration {:.3f} s",
                         t, p, route.p_end(), o.duration)};
@@ -303,7 +318,8 @@ ReferenceSummary Summarize(const ReferenceTrajectory& traj) {
     r.min_sin_zeta = std::min(r.min_sin_zeta, s.sin_zeta);
     r.max_reference_rate = std::max(r.max_reference_rate, s.w_IR_R.norm());
     r.max_reference_acceleration = std::max(r.max_reference_acceleration, s.wdot_IR_R.norm());
-    r.max_image_velocity_residual = std::max(r.max_image_velocity_residual, s.image_velocity_residual);
+    r.max_image_velocity_residual =
+        std::max(r.max_image_velocity_residual, s.image_velocity_residual);
     r.min_range = std::min(r.min_range, s.range);
     r.max_range = std::max(r.max_range, s.range);
   }

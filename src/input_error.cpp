@@ -16,7 +16,9 @@ InputError::InputError(std::string file, std::string json_path, std::string expe
       json_path_(std::move(json_path)) {}
 
 InputError::InputError(std::string file, std::string json_path, std::string message, int)
-    : std::runtime_error(std::move(message)), file_(std::move(file)), json_path_(std::move(json_path)) {}
+    : std::runtime_error(std::move(message)),
+      file_(std::move(file)),
+      json_path_(std::move(json_path)) {}
 
 InputError InputError::Detail(std::string file, std::string json_path, std::string detail) {
   std::string msg = Prefix(file, json_path) + detail;

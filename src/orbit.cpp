@@ -29,7 +29,8 @@ Orbit Orbit::Circular(double mu, double radius, double inclination, double raan,
 
 Orbit Orbit::Keplerian(double mu, const KeplerElements& el) {
   if (!(mu > 0.0)) throw std::invalid_argument("orbit: mu must be > 0");
-  if (!(el.semi_major_axis > 0.0)) throw std::invalid_argument("orbit: semi-major axis must be > 0");
+  if (!(el.semi_major_axis > 0.0))
+    throw std::invalid_argument("orbit: semi-major axis must be > 0");
   if (!(el.eccentricity >= 0.0 && el.eccentricity < 1.0))
     throw std::invalid_argument("orbit: eccentricity must be in [0, 1)");
   Orbit o;

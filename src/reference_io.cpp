@@ -64,7 +64,8 @@ std::string ReferenceSummaryText(const Scenario& sc, const ReferenceTrajectory& 
   out += fmt::format("range      {:.1f} .. {:.1f} km\n", s.min_range / 1e3, s.max_range / 1e3);
   out += fmt::format("off-nadir  max {:.2f} deg (limit {:.2f} deg)\n", s.max_off_nadir * kDeg,
                      sc.limits.max_off_nadir * kDeg);
-  out += fmt::format("sin(zeta)  min {:.4f} (limit {:.4f})\n", s.min_sin_zeta, sc.limits.min_sin_zeta);
+  out +=
+      fmt::format("sin(zeta)  min {:.4f} (limit {:.4f})\n", s.min_sin_zeta, sc.limits.min_sin_zeta);
   out += fmt::format("rate       max |w_IR_R| {:.3e} rad/s, max |dw/dt| {:.3e} rad/s^2\n",
                      s.max_reference_rate, s.max_reference_acceleration);
   out += fmt::format("residual   constraints (2): {:.2e} m/s ({:.1e} of V)\n",
@@ -96,11 +97,13 @@ void WriteReferenceCsv(const std::filesystem::path& path, const Scenario& sc,
       if (q[0] * prev[0] + q[1] * prev[1] + q[2] * prev[2] + q[3] * prev[3] < 0)
         for (double& c : q) c = -c;
       prev = q;
-      fmt::print(f, "{:.3f},{:.12g},{:.9f},{:.9f},{:.12g},{:.12g},{:.12g},{:.12g},{:.9e},{:.9e},{:.9e},"
-                 "{:.9e},{:.9e},{:.9e},{:.3f},{:.6f},{:.9f}\n",
-                 s.t, s.p, g.lat * kDeg, g.lon * kDeg, q[0], q[1], q[2], q[3], s.w_IR_R.x(),
-                 s.w_IR_R.y(), s.w_IR_R.z(), s.wdot_IR_R.x(), s.wdot_IR_R.y(), s.wdot_IR_R.z(),
-                 s.range, s.off_nadir * kDeg, s.sin_zeta);
+      fmt::print(
+          f,
+          "{:.3f},{:.12g},{:.9f},{:.9f},{:.12g},{:.12g},{:.12g},{:.12g},{:.9e},{:.9e},{:.9e},"
+          "{:.9e},{:.9e},{:.9e},{:.3f},{:.6f},{:.9f}\n",
+          s.t, s.p, g.lat * kDeg, g.lon * kDeg, q[0], q[1], q[2], q[3], s.w_IR_R.x(), s.w_IR_R.y(),
+          s.w_IR_R.z(), s.wdot_IR_R.x(), s.wdot_IR_R.y(), s.wdot_IR_R.z(), s.range,
+          s.off_nadir * kDeg, s.sin_zeta);
     }
     const bool bad = std::ferror(f) != 0;
     if (std::fclose(f) != 0 || bad) {

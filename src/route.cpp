@@ -1,7 +1,8 @@
 #include "acsroute/route.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 #include <stdexcept>
 
 namespace acsroute {
@@ -36,17 +37,17 @@ PaperRoute::PaperRoute(const Ellipsoid& ell, double alpha, double k, double l, d
   if (!(k > 0.0)) throw std::invalid_argument("paper route: k must be > 0");
   const double p_max = M_PI / k;
   if (!(p_begin > 0.0 && p_begin < p_end && p_end < p_max))
-    throw std::invalid_argument(fmt::format(
-        "paper route: need 0 < p_begin < p_end < pi/k = {:.6g}, got p_begin = {:.6g}, "
-        "p_end = {:.6g}",
-        p_max, p_begin, p_end));
+    throw std::invalid_argument(
+        fmt::format("paper route: need 0 < p_begin < p_end < pi/k = {:.6g}, got p_begin = {:.6g}, "
+                    "p_end = {:.6g}",
+                    p_max, p_begin, p_end));
 }
 
 RouteJet PaperRoute::Evaluate(double p) const {
   using J = Jet<3>;
   const J pj = J::Variable(p);
-  const J phi = M_PI / 2 - k_ * pj;                        // eq. (13)
-  const J lambda = alpha_ * sin(l_ * pj) / sin(k_ * pj);   // eq. (13)
+  const J phi = M_PI / 2 - k_ * pj;                       // eq. (13)
+  const J lambda = alpha_ * sin(l_ * pj) / sin(k_ * pj);  // eq. (13)
   J sphi, cphi, slam, clam;
   SinCos(phi, &sphi, &cphi);
   SinCos(lambda, &slam, &clam);

@@ -1,5 +1,7 @@
 // End-to-end tests of the acsroute executable: exit codes, JSON keys, CSV output, error messages.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -7,8 +9,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace {
 
@@ -56,14 +56,16 @@ TEST(Cli, ReferenceJsonOnPaperScenarioMeetsTheResidualTarget) {
 }
 
 TEST(Cli, ReferenceCsvHasHeaderAndOneRowPerSample) {
-  const std::filesystem::path csv =
-      std::filesystem::temp_directory_path() / ("acsroute_ref_" + std::to_string(::getpid()) + ".csv");
-  const RunResult r = RunCli("reference " + kSrc + "/scenarios/paper-l1000.json --csv " + csv.string());
+  const std::filesystem::path csv = std::filesystem::temp_directory_path() /
+                                    ("acsroute_ref_" + std::to_string(::getpid()) + ".csv");
+  const RunResult r =
+      RunCli("reference " + kSrc + "/scenarios/paper-l1000.json --csv " + csv.string());
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(csv);
   std::string header, line;
   std::getline(in, header);
-  EXPECT_EQ(header.rfind("t_s,p,lat_deg,lon_deg,q_IR_w,q_IR_x,q_IR_y,q_IR_z,w_IR_R_x_rad_s", 0), 0u);
+  EXPECT_EQ(header.rfind("t_s,p,lat_deg,lon_deg,q_IR_w,q_IR_x,q_IR_y,q_IR_z,w_IR_R_x_rad_s", 0),
+            0u);
   int rows = 0;
   while (std::getline(in, line)) {
     ++rows;
@@ -89,8 +91,8 @@ TEST(Cli, MissingScenarioIsExitCode2AndNamesTheFile) {
 }
 
 TEST(Cli, BadScenarioValueIsExitCode2WithJsonPath) {
-  const std::filesystem::path bad =
-      std::filesystem::temp_directory_path() / ("acsroute_bad_" + std::to_string(::getpid()) + ".json");
+  const std::filesystem::path bad = std::filesystem::temp_directory_path() /
+                                    ("acsroute_bad_" + std::to_string(::getpid()) + ".json");
   {
     std::ifstream in(kSrc + "/scenarios/paper-l1000.json");
     nlohmann::json j = nlohmann::json::parse(in);
@@ -105,8 +107,8 @@ TEST(Cli, BadScenarioValueIsExitCode2WithJsonPath) {
 }
 
 TEST(Cli, GeometryFailureIsExitCode1WithKindTimeAndParameter) {
-  const std::filesystem::path f =
-      std::filesystem::temp_directory_path() / ("acsroute_geo_" + std::to_string(::getpid()) + ".json");
+  const std::filesystem::path f = std::filesystem::temp_directory_path() /
+                                  ("acsroute_geo_" + std::to_string(::getpid()) + ".json");
   {
     std::ifstream in(kSrc + "/scenarios/paper-l1000.json");
     nlohmann::json j = nlohmann::json::parse(in);

@@ -12,8 +12,8 @@ namespace acsroute {
 namespace {
 
 TEST(Disturbances, GravityGradientMatchesHandCalculation) {
-  // r_B = r (cos th, 0, sin th), J = diag(Jx, Jy, Jz): r x J r = r^2 (0, (Jx - Jz) sin th cos th, 0),
-  // so M = 3 mu / r^3 (Jx - Jz) sin th cos th along y. At th = 45 deg, r = 7000 km, the paper's
+  // r_B = r (cos th, 0, sin th), J = diag(Jx, Jy, Jz): r x J r = r^2 (0, (Jx - Jz) sin th cos th,
+  // 0), so M = 3 mu / r^3 (Jx - Jz) sin th cos th along y. At th = 45 deg, r = 7000 km, the paper's
   // diagonal: 3 * 3.986004418e14 / 3.43e20 * 0.2 * 0.5 = 3.48630e-7 N m.
   const double mu = 3.986004418e14, r = 7.0e6, th = M_PI / 4;
   const Eigen::Matrix3d J = Eigen::Vector3d(0.7, 0.579, 0.5).asDiagonal();
@@ -24,7 +24,8 @@ TEST(Disturbances, GravityGradientMatchesHandCalculation) {
   EXPECT_NEAR(M.y(), 3.4863015e-7, 1e-13);  // hand value to 8 digits
   // Along a principal axis, or for a spherical body, there is no torque.
   EXPECT_LT(GravityGradientTorque_B(mu, Eigen::Vector3d(0, 0, r), J).norm(), 1e-22);
-  EXPECT_LT(GravityGradientTorque_B(mu, Eigen::Vector3d(1, 2, 3) * 2e6, Eigen::Matrix3d::Identity()).norm(),
+  EXPECT_LT(GravityGradientTorque_B(mu, Eigen::Vector3d(1, 2, 3) * 2e6, Eigen::Matrix3d::Identity())
+                .norm(),
             1e-22);
 }
 
@@ -131,7 +132,8 @@ TEST(Disturbances, EnvironmentalTorquesSwitchOff) {
   EarthModel earth;
   DisturbanceModel model;
   const Eigen::Matrix3d J = Eigen::Vector3d(0.7, 0.579, 0.5).asDiagonal();
-  const Eigen::Matrix3d R_BI = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R_BI =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
   const Eigen::Vector3d p(7.0e6 * std::cos(0.3), 0, 7.0e6 * std::sin(0.3)), v(0, 7546, 0);
   const DisturbanceTorques on = EnvironmentalTorques(model, earth, J, R_BI, p, v, 0.0);
   EXPECT_GT(on.gravity_gradient_B.norm(), 0.0);

@@ -78,7 +78,8 @@ TEST(Guidance, RateComponentsMatchEquation3) {
     const Eigen::Vector3d target_I = ps.earth.R_IE(t) * s.p_EoT_E;
     const Eigen::Vector3d u = ps.earth.w_IE_I().cross(target_I) - s.v_IoS_I;
     const double w2 = -u.dot(s.R_IR.col(2)) / s.range;
-    const double w3 = u.dot(s.R_IR.col(1)) / s.range + ps.camera.image_velocity / ps.camera.focal_length;
+    const double w3 =
+        u.dot(s.R_IR.col(1)) / s.range + ps.camera.image_velocity / ps.camera.focal_length;
     // Terms are ~1e-2 rad/s computed from ~1e4 m/s / 1e6 m: rounding ~1e-17 rad/s.
     EXPECT_NEAR(s.w_IR_R.y(), w2, 1e-14);
     EXPECT_NEAR(s.w_IR_R.z(), w3, 1e-14);
@@ -142,7 +143,8 @@ TEST(Guidance, NadirTrackingOnNonRotatingSphereRotatesAtOrbitalRate) {
   Camera camera;
   camera.image_velocity = camera.focal_length * n * R / (r - R);
   const double k = 100;
-  const PaperRoute route(earth.ellipsoid, 0.0, k, 1000, PaperRoute::ParameterAtLatitude(k, 60 * kDeg),
+  const PaperRoute route(earth.ellipsoid, 0.0, k, 1000,
+                         PaperRoute::ParameterAtLatitude(k, 60 * kDeg),
                          PaperRoute::ParameterAtLatitude(k, 0.0));
   ReferenceOptions o;
   o.duration = 200;
@@ -217,7 +219,8 @@ TEST(Guidance, ReportsOffNadirAboveLimitWithTimeAndParameter) {
   EXPECT_EQ(traj.failure->t, 0.0);
   EXPECT_DOUBLE_EQ(traj.failure->p, ps.route.p_begin());
   EXPECT_TRUE(traj.samples.empty());
-  EXPECT_NE(traj.failure->message.find("above the limit 20.000 deg at t = 0.000 s"), std::string::npos)
+  EXPECT_NE(traj.failure->message.find("above the limit 20.000 deg at t = 0.000 s"),
+            std::string::npos)
       << traj.failure->message;
 }
 

@@ -27,7 +27,8 @@ TEST(PaperRoute, FollowsEquation13InGeocentricLatitudeAndLongitude) {
     EXPECT_NEAR(phi, M_PI / 2 - 100 * p, 1e-14);
     EXPECT_NEAR(lambda, 0.05 * std::sin(1000 * p) / std::sin(100 * p), 1e-14);
     // On the ellipsoid: the paper's h(phi) is the ellipsoid radius at geocentric latitude phi.
-    const double F = (x.x() * x.x() + x.y() * x.y()) / (ell.a * ell.a) + x.z() * x.z() / (ell.b() * ell.b());
+    const double F =
+        (x.x() * x.x() + x.y() * x.y()) / (ell.a * ell.a) + x.z() * x.z() / (ell.b() * ell.b());
     EXPECT_NEAR(F, 1.0, 1e-15 * 8);
   }
 }
@@ -40,7 +41,8 @@ TEST(PaperRoute, DerivativesMatchCentralDifferences) {
     // sin(kp) * cos(phi) = R alpha l^n, the latitude term R k^n; products of the factors under
     // Leibniz's rule are bounded by 4x the sum (generous).
     auto bound = [&](int n) { return 4 * R * (alpha * std::pow(l, n) + std::pow(k, n)); };
-    for (double p : {route.p_begin() + 1e-4, 0.5 * (route.p_begin() + route.p_end()), route.p_end() - 1e-4}) {
+    for (double p :
+         {route.p_begin() + 1e-4, 0.5 * (route.p_begin() + route.p_end()), route.p_end() - 1e-4}) {
       const double d = 1e-7;
       const RouteJet j0 = route.Evaluate(p);
       const RouteJet jp = route.Evaluate(p + d), jm = route.Evaluate(p - d);

@@ -12,10 +12,10 @@ namespace acsroute {
 
 /// Oblate spheroid x^2/a^2 + y^2/a^2 + z^2/b^2 = 1 in the Earth-fixed frame E.
 struct Ellipsoid {
-  double a = 6378245.0;            ///< [m] semi-major (equatorial) axis
-  double flattening = 1 / 298.3;   ///< [-] f = (a - b) / a (paper's sigma)
+  double a = 6378245.0;           ///< [m] semi-major (equatorial) axis
+  double flattening = 1 / 298.3;  ///< [-] f = (a - b) / a (paper's sigma)
 
-  double b() const { return a * (1.0 - flattening); }      ///< [m] semi-minor (polar) axis
+  double b() const { return a * (1.0 - flattening); }            ///< [m] semi-minor (polar) axis
   double e2() const { return flattening * (2.0 - flattening); }  ///< first eccentricity squared
 
   static Ellipsoid Krasovsky1940() { return {6378245.0, 1.0 / 298.3}; }
@@ -82,7 +82,7 @@ Eigen::Vector3d SurfaceNormal(const Ellipsoid& ell, const Eigen::Vector3d& p_EoX
 struct RayHit {
   enum class Kind { kHit, kTangent, kMiss, kInside };
   Kind kind = Kind::kMiss;
-  double distance = 0.0;           ///< [m] along the unit direction to the nearest root (kHit/kTangent)
+  double distance = 0.0;  ///< [m] along the unit direction to the nearest root (kHit/kTangent)
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< [m] intersection, same frame as origin
   /// Human-readable name of the kind ("hit", "tangent", "miss", "origin inside").
   std::string KindName() const;

@@ -25,11 +25,11 @@ namespace acsroute {
 
 /// The reference at one instant. All exact for the (t, p) given.
 struct ReferenceSample {
-  double t = 0.0;       ///< [s] from the scenario epoch
-  double p = 0.0;       ///< route parameter
-  double p_dot = 0.0;   ///< [1/s] dp/dt from the p-equation
-  double p_ddot = 0.0;  ///< [1/s^2] d^2p/dt^2 along the p-equation
-  Eigen::Matrix3d R_IR = Eigen::Matrix3d::Identity();  ///< columns e1, e2, e3 in I
+  double t = 0.0;                                       ///< [s] from the scenario epoch
+  double p = 0.0;                                       ///< route parameter
+  double p_dot = 0.0;                                   ///< [1/s] dp/dt from the p-equation
+  double p_ddot = 0.0;                                  ///< [1/s^2] d^2p/dt^2 along the p-equation
+  Eigen::Matrix3d R_IR = Eigen::Matrix3d::Identity();   ///< columns e1, e2, e3 in I
   Eigen::Vector3d w_IR_R = Eigen::Vector3d::Zero();     ///< [rad/s] reference rate (Omega_ref)
   Eigen::Vector3d wdot_IR_R = Eigen::Vector3d::Zero();  ///< [rad/s^2] d/dt of w_IR_R
   Eigen::Vector3d p_IoS_I = Eigen::Vector3d::Zero();    ///< [m] satellite position
@@ -37,7 +37,7 @@ struct ReferenceSample {
   Eigen::Vector3d p_EoT_E = Eigen::Vector3d::Zero();    ///< [m] target on the route, in E
   Eigen::Vector3d p_ST_I = Eigen::Vector3d::Zero();     ///< [m] line of sight rho
   Eigen::Vector3d tangent_I = Eigen::Vector3d::Zero();  ///< [m per unit p] N tau
-  double range = 0.0;      ///< [m] |rho|
+  double range = 0.0;                                   ///< [m] |rho|
   double off_nadir = 0.0;  ///< [rad] angle between e1 and the geocentric nadir -p_IoS/|p_IoS|
   double sin_zeta = 0.0;   ///< sine of the angle zeta between e1 and N tau (sec. 3.5)
   double elevation = 0.0;  ///< [rad] satellite elevation above the target's local horizon
@@ -60,11 +60,11 @@ std::string GeometryFailureName(GeometryFailureKind kind);
 
 struct GeometryFailure {
   GeometryFailureKind kind;
-  double t = 0.0;      ///< [s] where it happens
-  double p = 0.0;      ///< route parameter where it happens
-  double value = 0.0;  ///< offending value (SI: rad for angles)
-  double limit = 0.0;  ///< the limit it violated (SI)
-  std::string message; ///< human sentence with units in degrees where angles are involved
+  double t = 0.0;       ///< [s] where it happens
+  double p = 0.0;       ///< route parameter where it happens
+  double value = 0.0;   ///< offending value (SI: rad for angles)
+  double limit = 0.0;   ///< the limit it violated (SI)
+  std::string message;  ///< human sentence with units in degrees where angles are involved
 };
 
 /// Options of the synthesis; defaults are the documented scenario defaults.
@@ -136,12 +136,12 @@ ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen,
 
 /// Scalars a user reads first.
 struct ReferenceSummary {
-  double duration = 0.0;          ///< [s]
-  double route_length = 0.0;      ///< [m]
-  double max_off_nadir = 0.0;     ///< [rad]
-  double min_sin_zeta = 1.0;      ///< [-]
-  double max_reference_rate = 0.0;        ///< [rad/s] max |w_IR_R|
-  double max_reference_acceleration = 0.0;///< [rad/s^2] max |d/dt w_IR_R|
+  double duration = 0.0;                     ///< [s]
+  double route_length = 0.0;                 ///< [m]
+  double max_off_nadir = 0.0;                ///< [rad]
+  double min_sin_zeta = 1.0;                 ///< [-]
+  double max_reference_rate = 0.0;           ///< [rad/s] max |w_IR_R|
+  double max_reference_acceleration = 0.0;   ///< [rad/s^2] max |d/dt w_IR_R|
   double max_image_velocity_residual = 0.0;  ///< [m/s]
   double min_range = 0.0, max_range = 0.0;   ///< [m]
   std::size_t samples = 0;

@@ -47,8 +47,7 @@ class PaperRoute final : public Route {
  public:
   /// p_begin/p_end: the imaged parameter interval, inside (0, pi/k). Throws std::invalid_argument
   /// otherwise or if k <= 0.
-  PaperRoute(const Ellipsoid& ell, double alpha, double k, double l, double p_begin,
-             double p_end);
+  PaperRoute(const Ellipsoid& ell, double alpha, double k, double l, double p_begin, double p_end);
   /// Route parameter at which the geocentric latitude equals phi [rad]: p = (pi/2 - phi) / k.
   static double ParameterAtLatitude(double k, double phi) { return (M_PI / 2 - phi) / k; }
 
@@ -107,8 +106,13 @@ class SplineRoute final : public Route {
 /// The geodesic (shortest path on the ellipsoid) between two points, parameterised by arc
 /// length p in metres, p in [0, length]. Computed by solving the geodesic boundary-value problem
 /// (shooting on the initial azimuth) with the geodesic equation of the implicit surface; the
-/// position and its first three derivatives follow from the equation itself. Throws
-/// std::invalid_argument for coincident or antipodal-ambiguous endpoints.
+/// position and its first three derivatives follow from the equation itself (Taylor series of
+/// order 12 about nodes <= 40 km apart; position accurate to ~1e-7 m). Throws
+/// std::invalid_argument for non-finite endpoints or |lat| > pi/2, coincident endpoints (chord
+/// < 1 mm, "geodesic route: endpoints coincide"), and nearly antipodal ones, where the shortest
+/// geodesic is not unique or ill-conditioned: `to` closer than 2 pi f + 0.01 rad to the antipode
+/// of `from` on the auxiliary sphere (x/a, y/a, z/b); 1.78 deg on WGS-84. Throws
+/// std::runtime_error if the shooting fails to converge (not observed outside that region).
 class GeodesicRoute final : public Route {
  public:
   GeodesicRoute(const Ellipsoid& ell, LatLon from, LatLon to);

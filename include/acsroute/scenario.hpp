@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "acsroute/disturbances.hpp"
 #include "acsroute/earth.hpp"
 #include "acsroute/guidance.hpp"
 #include "acsroute/orbit.hpp"
@@ -41,7 +42,7 @@ struct Scenario {
   Imaging imaging;
   Limits limits;
   /// Sections reserved for later issues; the loader accepts them only as empty objects today.
-  nlohmann::json disturbances = nlohmann::json::object();
+  DisturbanceModel disturbances;  ///< section "disturbances" (docs/scenario-format.md)
   nlohmann::json targets = nlohmann::json::object();
   nlohmann::json control = nlohmann::json::object();
   nlohmann::json simulation = nlohmann::json::object();

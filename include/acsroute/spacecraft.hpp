@@ -27,6 +27,9 @@ struct Spacecraft {
   Eigen::Matrix3d J_B = Eigen::Vector3d(0.7, 0.579, 0.5).asDiagonal();
   Camera camera;
   Wheels wheels;
+  /// [N m s] total angular momentum (body + wheels) at the imaging start, in I; zero: the wheels
+  /// start holding exactly -J w of the body.
+  Eigen::Vector3d initial_total_momentum_I = Eigen::Vector3d::Zero();
 };
 
 }  // namespace acsroute

@@ -20,3 +20,15 @@ void SetupReference(CLI::App& app, ReferenceOptions& opt);
 int RunReference(const ReferenceOptions& opt);
 
 }  // namespace acsroute::cli
+
+namespace acsroute::cli {
+
+struct CheckOptions {
+  std::string scenario;
+  bool json = false;
+  double sample_interval_s = 1.0;
+};
+void SetupCheck(CLI::App& app, CheckOptions& opt);
+int RunCheck(const CheckOptions& opt);
+
+}  // namespace acsroute::cli

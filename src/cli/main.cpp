@@ -15,9 +15,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   ReferenceOptions ref;
-  SetupReference(*app.add_subcommand("reference",
-                                     "synthesise the reference attitude motion (paper sec. 2)"),
-                 ref);
+  SetupReference(
+      *app.add_subcommand("reference", "synthesise the reference attitude motion (paper sec. 2)"),
+      ref);
+  CheckOptions chk;
+  SetupCheck(*app.add_subcommand("check",
+                                 "feasibility screen: curvature bound, wheel torque and "
+                                 "momentum, geometry, with margins"),
+             chk);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -26,6 +31,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("reference")) return RunReference(ref);
+    if (app.got_subcommand("check")) return RunCheck(chk);
   } catch (const acsroute::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kBadInput;

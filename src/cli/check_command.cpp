@@ -1,0 +1,35 @@
+#include <fmt/format.h>
+
+#include "acsroute/feasibility.hpp"
+#include "acsroute/feasibility_io.hpp"
+#include "acsroute/scenario.hpp"
+#include "commands.hpp"
+
+namespace acsroute::cli {
+
+void SetupCheck(CLI::App& app, CheckOptions& opt) {
+  app.add_option("SCENARIO", opt.scenario, "scenario JSON file")->required();
+  app.add_flag("--json", opt.json, "print the result as JSON (stable keys, units in names)");
+  app.add_option("--sample-interval", opt.sample_interval_s,
+                 "seconds between evaluations along the reference (peaks are refined between)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+int RunCheck(const CheckOptions& opt) {
+  const Scenario sc = LoadScenario(opt.scenario);
+  const ReferenceGenerator gen = sc.reference_generator();
+  FeasibilityOptions fo;
+  fo.sample_interval = opt.sample_interval_s;
+  fo.step = std::min(fo.step, opt.sample_interval_s);
+  fo.initial_total_momentum_I = sc.spacecraft.initial_total_momentum_I;
+  const FeasibilityResult r =
+      CheckFeasibility(gen, sc.reference_options(), sc.spacecraft, sc.disturbances, fo);
+  if (opt.json)
+    fmt::print("{}\n", FeasibilityJson(sc, r).dump(2));
+  else
+    fmt::print("{}", FeasibilityText(sc, r));
+  return r.feasible ? kOk : kInfeasible;
+}
+
+}  // namespace acsroute::cli
