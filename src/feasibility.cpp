@@ -109,8 +109,6 @@ void FeasibilityOptions::Validate() const {
         fmt::format("check sample interval = {}: must be > 0 s", sample_interval));
   if (!(std::isfinite(step) && step > 0))
     throw std::invalid_argument(fmt::format("check step = {}: must be > 0 s", step));
-  if (!initial_total_momentum_I.allFinite())
-    throw std::invalid_argument("initial total momentum: must be finite");
 }
 
 double OmegaMax(const Eigen::Matrix3d& J, double max_torque) {
@@ -165,7 +163,7 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen, const Referenc
     Environment(ctx, S[k], &env_B, &env_I);
     // dH_I/dt = M_ext_I (only external torques change the total momentum); trapezoid, error
     // h^2/12 * T * max|M_ext''| ~ negligible against the wheel capacity (docs/feasibility.md).
-    H[k] = k == 0 ? fo.initial_total_momentum_I
+    H[k] = k == 0 ? sc.initial_total_momentum_I
                   : H[k - 1] + 0.5 * (S[k].t - S[k - 1].t) * (env_I_prev + env_I);
     dem[k] = DemandAt(ctx, S[k], H[k], env_B, env_I);
     env_B_prev = env_B;

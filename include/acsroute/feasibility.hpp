@@ -39,8 +39,6 @@ struct FeasibilityOptions {
   double sample_interval = 1.0;
   /// [s] RK4 step of the p-equation: 1 s moves the imaged point by < 3 mm over the paper spans.
   double step = 1.0;
-  /// [N m s] total angular momentum (body + wheels) at the start, in I.
-  Eigen::Vector3d initial_total_momentum_I = Eigen::Vector3d::Zero();
   /// Throws std::invalid_argument naming the option.
   void Validate() const;
 };
@@ -92,7 +90,8 @@ double CurvatureBound(double focal_length, double image_velocity, double range, 
 Eigen::Vector3d RouteCurvature_E(const Route& route, double p);
 
 /// Runs the screen: synthesises the reference (with `reference_options`' span and limits, and
-/// the screen's own sampling), evaluates torque, momentum, curvature and geometry.
+/// the screen's own sampling), evaluates torque, momentum (from the spacecraft's initial total
+/// momentum), curvature and geometry.
 FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
                                    const ReferenceOptions& reference_options,
                                    const Spacecraft& spacecraft,

@@ -22,7 +22,6 @@ int RunCheck(const CheckOptions& opt) {
   FeasibilityOptions fo;
   fo.sample_interval = opt.sample_interval_s;
   fo.step = std::min(fo.step, opt.sample_interval_s);
-  fo.initial_total_momentum_I = sc.spacecraft.initial_total_momentum_I;
   const FeasibilityResult r =
       CheckFeasibility(gen, sc.reference_options(), sc.spacecraft, sc.disturbances, fo);
   if (opt.json)
