@@ -74,7 +74,8 @@ RayHit IntersectRay(const Ellipsoid& ell, const Eigen::Vector3d& origin,
                     const Eigen::Vector3d& dir) {
   RayHit hit;
   const double n = dir.norm();
-  if (!(n > 0.0) || !std::isfinite(n)) return hit;  // degenerate direction: no ray, a miss
+  // Degenerate direction or a non-finite origin: no ray, a miss (never NaN).
+  if (!(n > 0.0) || !std::isfinite(n) || !origin.allFinite()) return hit;
   const Eigen::Vector3d u = dir / n;
   // Scale z by a/b: the ellipsoid becomes the sphere of radius a; distances along the scaled
   // ray keep the parameter s, so roots in s are roots of eq. (10) exactly.

@@ -132,3 +132,42 @@ TEST(Cli, UnknownSubcommandOrOptionIsExitCode2) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, CheckPaperL1000IsFeasibleWithExitCode0AndStableKeys) {
+  const RunResult r = RunCli("check " + kSrc + "/scenarios/paper-l1000.json --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  for (const char* key :
+       {"feasible", "checks", "curvature_bound_per_m", "max_route_curvature_per_m",
+        "omega_max_rad_s", "max_required_torque_Nm", "max_wheel_momentum_Nms", "reasons"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["max_required_torque_Nm"].size(), 3u);
+  EXPECT_EQ(j["max_wheel_momentum_Nms"].size(), 3u);
+  EXPECT_TRUE(j["reasons"].empty());
+  for (const auto& c : j["checks"])
+    for (const char* key : {"name", "value", "limit", "unit", "margin", "passed", "worst_t_s"})
+      EXPECT_TRUE(c.contains(key)) << c.dump();
+}
+
+TEST(Cli, CheckPaperL3000IsInfeasibleForTorqueWithExitCode1) {
+  const RunResult r = RunCli("check " + kSrc + "/scenarios/paper-l3000.json --json");
+  ASSERT_EQ(r.code, 1) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["feasible"].get<bool>());
+  bool torque_failed = false;
+  for (const auto& c : j["checks"])
+    if (c["name"].get<std::string>().rfind("torque_", 0) == 0 && !c["passed"].get<bool>())
+      torque_failed = true;
+  EXPECT_TRUE(torque_failed);
+  ASSERT_FALSE(j["reasons"].empty());
+}
+
+TEST(Cli, CheckBadInputIsExitCode2) {
+  EXPECT_EQ(RunCli("check /nonexistent.json").code, 2);
+  EXPECT_EQ(RunCli("check " + kSrc + "/scenarios/paper-l1000.json --sample-interval -1").code, 2);
+}
+
+}  // namespace

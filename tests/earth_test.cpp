@@ -444,6 +444,10 @@ TEST(EarthRay, DegenerateDirectionMissesWithoutNaN) {
     EXPECT_EQ(hit.distance, 0.0);
     EXPECT_TRUE(hit.point.allFinite());
   }
+  // A non-finite origin is no ray either.
+  const RayHit hit = IntersectRay(ell, {nan, 0, 0}, {-1, 0, 0});
+  EXPECT_EQ(hit.kind, RayHit::Kind::kMiss);
+  EXPECT_TRUE(hit.point.allFinite());
 }
 
 TEST(EarthRay, HitPointsLieOnTheEllipsoidAndOnTheRay) {

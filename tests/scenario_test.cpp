@@ -682,6 +682,66 @@ TEST(ScenarioTest, RouteFileWithFewerThanThreePositions) {
   EXPECT_EQ(c.path, "route.file");
 }
 
+TEST(ScenarioTest, DisturbancesSectionInSiUnits) {
+  const Scenario s = LoadScenario(kScenarioDir / "paper.json");
+  EXPECT_TRUE(s.disturbances.gravity_gradient);
+  EXPECT_TRUE(s.disturbances.aerodynamic.enabled);
+  EXPECT_EQ(s.disturbances.aerodynamic.drag_coefficient, 2.2);
+  EXPECT_EQ(s.disturbances.aerodynamic.area, 0.2);
+  EXPECT_EQ(s.disturbances.aerodynamic.cp_offset, 0.05);
+  EXPECT_NEAR(
+      (s.disturbances.aerodynamic.cp_direction_B - Eigen::Vector3d(1, 1, 1) / std::sqrt(3.0))
+          .norm(),
+      0.0, 1e-15);
+  EXPECT_FALSE(s.disturbances.aerodynamic.fixed_density);
+  EXPECT_EQ(s.disturbances.inertia_error_B(1, 1), 0.01158);
+  // Defaults when the section is absent: the paper's case, no inertia error, zero momentum.
+  const Scenario d = Parse(ValidDoc());
+  EXPECT_TRUE(d.disturbances.gravity_gradient);
+  EXPECT_TRUE(d.disturbances.aerodynamic.enabled);
+  EXPECT_EQ(d.disturbances.inertia_error_B.norm(), 0.0);
+  EXPECT_EQ(d.spacecraft.initial_total_momentum_I.norm(), 0.0);
+}
+
+TEST(ScenarioTest, FixedDensityAndInitialMomentum) {
+  json doc = ValidDoc();
+  doc["disturbances"] = {{"aerodynamic", {{"density_model", "fixed"}, {"density_kg_m3", 1e-12}}}};
+  doc["satellite"]["initial_total_momentum_Nms"] = {1e-3, 0, -2e-3};
+  const Scenario s = Parse(doc);
+  ASSERT_TRUE(s.disturbances.aerodynamic.fixed_density);
+  EXPECT_EQ(*s.disturbances.aerodynamic.fixed_density, 1e-12);
+  EXPECT_EQ(s.spacecraft.initial_total_momentum_I, Eigen::Vector3d(1e-3, 0, -2e-3));
+}
+
+TEST(ScenarioTest, DisturbanceErrorsNameThePath) {
+  json doc = ValidDoc();
+  doc["disturbances"] = {{"aerodynamic", {{"density_model", "fixed"}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: disturbances.aerodynamic: expected key 'density_kg_m3' (required), found "
+            "nothing");
+  doc["disturbances"] = {{"aerodynamic", {{"density_kg_m3", 1e-12}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: disturbances.aerodynamic.density_kg_m3: applies only with "
+            "\"density_model\": \"fixed\" (the exponential model computes the density from the "
+            "height)");
+  doc["disturbances"] = {{"gravity_gradient", "yes"}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: disturbances.gravity_gradient: expected true or false, found a string "
+            "\"yes\"");
+  doc["disturbances"] = {{"aerodynamic", {{"cp_direction_B", {0, 0, 0}}}}};
+  EXPECT_EQ(ErrorOf(doc).path, "disturbances.aerodynamic.cp_direction_B");
+  doc["disturbances"] = {{"inertia_error_kg_m2", {{-0.8, 0, 0}, {0, 0, 0}, {0, 0, 0}}}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "disturbances.inertia_error_kg_m2");
+  EXPECT_NE(c.what.find("expected an error keeping the true inertia J + dJ positive definite"),
+            std::string::npos)
+      << c.what;
+  doc["disturbances"] = {{"gravity_gradiant", true}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: disturbances: unknown key 'gravity_gradiant' (did you mean "
+            "'gravity_gradient'?)");
+}
+
 TEST(ScenarioTest, ReservedSectionHasNoKeysYet) {
   json doc = ValidDoc();
   doc["control"] = {{"k_a_Nm", 1e-3}};

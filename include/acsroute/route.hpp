@@ -76,7 +76,8 @@ namespace acsroute {
 
 /// Waypoints joined by an interpolating quintic spline in geodetic latitude and longitude
 /// (C4, hence C3 on the ellipsoid), the parameter p being the cumulative chord length between
-/// waypoints [m] (so |dp_EoT_E/dp| stays close to 1). Longitudes are unwrapped so that a route
+/// waypoints [m] (|dp_EoT_E/dp| = arc/chord ~ 1 on smooth, evenly spaced waypoints; zig-zags make
+/// it vary, which the p-equation absorbs). Longitudes are unwrapped so that a route
 /// may cross the antimeridian. End conditions: natural-type (third and fourth derivatives zero at
 /// both ends). Throws std::invalid_argument for fewer than kMinSplineWaypoints points, repeated
 /// consecutive points, or points within 1e-6 rad of a pole (longitude undefined there).
