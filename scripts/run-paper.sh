@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DACSROUTE_BUILD_TESTS=OFF -DACSROUTE_BUILD_BENCH=OFF
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j2 --target acsroute
 mkdir -p reports
 # The feasibility screen exits 1 for an infeasible route; the paper's l = 1000 route is feasible.
