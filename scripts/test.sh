@@ -14,7 +14,7 @@ cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2 --timeout 300
 
 echo "== ASan/UBSan build + tests"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DACSROUTE_WERROR=ON \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DACSROUTE_WERROR=ON \
   -DACSROUTE_SANITIZE=ON -DACSROUTE_BUILD_BENCH=OFF
 cmake --build build-asan -j2
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

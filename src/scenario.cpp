@@ -445,19 +445,25 @@ Orbit ParseOrbit(const Section& s, const EarthModel& earth) {
   return Orbit::Keplerian(earth.mu, el);
 }
 
-Eigen::Matrix3d ParseInertia(const Section& s) {
-  const std::string key = "inertia_kg_m2";
-  const Eigen::Matrix3d J = ReadMatrix3(s.Get(key), s.file(), s.PathOf(key));
-  const double scale = J.cwiseAbs().maxCoeff();
+// A 3x3 matrix (rows) symmetric to a relative 1e-9 of its largest entry, returned exactly
+// symmetrised.
+Eigen::Matrix3d ReadSymmetric3(const Section& s, const std::string& key) {
+  const Eigen::Matrix3d M = ReadMatrix3(s.Get(key), s.file(), s.PathOf(key));
+  const double scale = M.cwiseAbs().maxCoeff();
   for (int i = 0; i < 3; ++i) {
     for (int j = i + 1; j < 3; ++j) {
-      if (std::abs(J(i, j) - J(j, i)) > 1e-9 * scale)
+      if (std::abs(M(i, j) - M(j, i)) > 1e-9 * scale)
         throw s.Error(
             key, "a symmetric matrix (to a relative 1e-9)",
-            fmt::format("[{}][{}] = {} but [{}][{}] = {}", i, j, Num(J(i, j)), j, i, Num(J(j, i))));
+            fmt::format("[{}][{}] = {} but [{}][{}] = {}", i, j, Num(M(i, j)), j, i, Num(M(j, i))));
     }
   }
-  const Eigen::Matrix3d Js = 0.5 * (J + J.transpose());
+  return 0.5 * (M + M.transpose());
+}
+
+Eigen::Matrix3d ParseInertia(const Section& s) {
+  const std::string key = "inertia_kg_m2";
+  const Eigen::Matrix3d Js = ReadSymmetric3(s, key);
   // Ascending eigenvalues: the principal moments J_1 <= J_2 <= J_3.
   const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(Js).eigenvalues();
   const std::string moments =
@@ -688,15 +694,7 @@ DisturbanceModel ParseDisturbances(const std::optional<Section>& s, const Eigen:
   }
   if (s->Has("inertia_error_kg_m2")) {
     const std::string key = "inertia_error_kg_m2";
-    const Eigen::Matrix3d dJ = ReadMatrix3(s->Get(key), s->file(), s->PathOf(key));
-    const double scale = std::max(dJ.cwiseAbs().maxCoeff(), 1e-300);
-    for (int i = 0; i < 3; ++i)
-      for (int j = i + 1; j < 3; ++j)
-        if (std::abs(dJ(i, j) - dJ(j, i)) > 1e-9 * scale)
-          throw s->Error(key, "a symmetric matrix (to a relative 1e-9)",
-                         fmt::format("[{}][{}] = {} but [{}][{}] = {}", i, j, Num(dJ(i, j)), j, i,
-                                     Num(dJ(j, i))));
-    d.inertia_error_B = 0.5 * (dJ + dJ.transpose());
+    d.inertia_error_B = ReadSymmetric3(*s, key);
     const double m0 =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J_B + d.inertia_error_B).eigenvalues()(0);
     if (!(m0 > 0))

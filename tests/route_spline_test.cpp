@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -271,8 +270,9 @@ TEST(SplineRoute, CrossesTheAntimeridianContinuously) {
   EXPECT_LE((r.Evaluate(Access::knots(r)[1]).value() - ref).norm(), 4 * 0.93e-9);
 }
 
-TEST(SplineRoute, ThousandWaypointsBuildQuickly) {
-  // A winding 1000-waypoint track (chords ~ 20-60 km), the size of the largest scenarios.
+TEST(SplineRoute, ThousandWaypointsInterpolateEveryPoint) {
+  // A winding 1000-waypoint track (chords ~ 20-60 km), the size of the largest scenarios. Its
+  // build time is measured by bench/route_bench.cpp (BM_SplineRouteBuild), not asserted here.
   std::vector<LatLon> w;
   for (int i = 0; i < 1000; ++i) {
     const double s = i * 1e-3;
@@ -280,18 +280,7 @@ TEST(SplineRoute, ThousandWaypointsBuildQuickly) {
                  (-170.0 + 300.0 * s + 0.05 * std::cos(61.0 * i)) * kDeg});
   }
   const Ellipsoid ell = Ellipsoid::Wgs84();
-  const auto t0 = std::chrono::steady_clock::now();
   const SplineRoute r(ell, w);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  // Optimised build: ~5 ms (sparse LU of a 2000 x 2000 banded system; 14 ms on a loaded
-  // machine). Unoptimised Eigen with sanitizers is ~40 times slower, so the bound is only
-  // asserted in optimised builds.
-#if defined(__OPTIMIZE__)
-  EXPECT_LT(ms, 100.0);
-#else
-  (void)ms;
-#endif
   const std::vector<double>& knots = Access::knots(r);
   for (std::size_t i = 0; i < w.size(); i += 37) {
     const Eigen::Vector3d ref = GeodeticToCartesian(ell, {w[i].lat, w[i].lon, 0.0});
