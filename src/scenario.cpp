@@ -704,6 +704,61 @@ DisturbanceModel ParseDisturbances(const std::optional<Section>& s, const Eigen:
   return d;
 }
 
+// Section "control": law (7) gains and implementation. Gains are optional (a later `tune` picks
+// them); `Scenario::control_gains_given` says whether they were given.
+ControllerOptions ParseControl(const std::optional<Section>& s, bool* gains_given) {
+  ControllerOptions c;
+  *gains_given = false;
+  if (!s) return c;
+  s->AllowOnly({"k_a_Nm", "k_omega_Nms", "rate_Hz", "disturbances_known"});
+  if (s->Has("k_a_Nm") != s->Has("k_omega_Nms"))
+    throw InputError(s->file(), s->path(), "both 'k_a_Nm' and 'k_omega_Nms' or neither",
+                     s->Has("k_a_Nm") ? "only 'k_a_Nm'" : "only 'k_omega_Nms'");
+  if (s->Has("k_a_Nm")) {
+    c.k_a = s->Number("k_a_Nm", Range::Above(0));
+    c.k_omega = s->Number("k_omega_Nms", Range::Above(0));
+    *gains_given = true;
+  }
+  c.rate = s->Number("rate_Hz", Range::Closed(0, 1e4), c.rate);
+  c.disturbances_known = s->Bool("disturbances_known", false);
+  return c;
+}
+
+// Section "simulation": integrator, outputs, initial error, wheel assembly.
+SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels& wheels,
+                                  WheelAssembly* assembly) {
+  SimulationOptions o;
+  *assembly = WheelAssembly::ThreeAxis(wheels);
+  if (!s) return o;
+  s->AllowOnly({"integrator", "step_s", "rel_tol", "output_interval_s",
+                "initial_attitude_error_deg", "initial_rate_error_rad_s", "open_loop", "wheels",
+                "pyramid_elevation_deg", "quantization_Nm"});
+  o.integrator = s->Choice("integrator", {"rk4", "dormand_prince"}, std::string("rk4")) == "rk4"
+                     ? Integrator::kRk4
+                     : Integrator::kDormandPrince;
+  o.step = s->Number("step_s", Range::Closed(1e-6, 10), o.step);
+  o.rel_tol = s->Number("rel_tol", Range::Closed(1e-14, 1e-3), o.rel_tol);
+  o.output_interval = s->Number("output_interval_s", Range::Closed(1e-3, 3600), o.output_interval);
+  auto vec3 = [&](const std::string& key, double scale, Eigen::Vector3d* out) {
+    if (!s->Has(key)) return;
+    const auto v = ReadNumbers(s->Get(key), s->file(), s->PathOf(key), 3, "a vector [1, 2, 3]");
+    *out = scale * Eigen::Vector3d(v[0], v[1], v[2]);
+  };
+  vec3("initial_attitude_error_deg", kDeg, &o.initial_attitude_error);
+  vec3("initial_rate_error_rad_s", 1.0, &o.initial_rate_error);
+  o.open_loop = s->Bool("open_loop", false);
+  const std::string kind =
+      s->Choice("wheels", {"three_axis", "pyramid4"}, std::string("three_axis"));
+  if (kind == "pyramid4") {
+    *assembly = WheelAssembly::Pyramid4(
+        wheels, s->Degrees("pyramid_elevation_deg", Range::Open(0, 90), 35.26438968275465));
+  } else if (s->Has("pyramid_elevation_deg")) {
+    throw s->Detail("pyramid_elevation_deg", "applies only with \"wheels\": \"pyramid4\"");
+  }
+  assembly->quantization = s->Number("quantization_Nm", Range::Closed(0, wheels.max_torque), 0.0);
+  return o;
+}
+
 json ParseReserved(const Section& top, const std::string& key) {
   const auto s = top.OptionalChild(key);
   if (!s) return json::object();
@@ -808,8 +863,9 @@ Scenario ParseScenario(const json& doc, const std::string& file,
   sc.limits = ParseLimits(top.OptionalChild("limits"));
   sc.disturbances = ParseDisturbances(top.OptionalChild("disturbances"), sc.spacecraft.J_B);
   sc.targets = ParseReserved(top, "targets");
-  sc.control = ParseReserved(top, "control");
-  sc.simulation = ParseReserved(top, "simulation");
+  sc.control = ParseControl(top.OptionalChild("control"), &sc.control_gains_given);
+  sc.simulation =
+      ParseSimulation(top.OptionalChild("simulation"), sc.spacecraft.wheels, &sc.wheel_assembly);
   return sc;
 }
 

@@ -114,7 +114,9 @@ TEST(ScenarioTest, LoadsPaperScenarioInSiUnitsAndRadians) {
   EXPECT_DOUBLE_EQ(o.max_off_nadir, M_PI / 4);
   EXPECT_DOUBLE_EQ(o.min_sin_zeta, std::sqrt(3.0) / 2);
   EXPECT_NO_THROW(o.Validate());
-  EXPECT_TRUE(s.control.is_object() && s.control.empty());
+  // No control section: gains are not given (a later tune chooses them).
+  EXPECT_FALSE(s.control_gains_given);
+  EXPECT_EQ(s.wheel_assembly.size(), 3);
 }
 
 TEST(ScenarioTest, ShippedExampleScenariosLoad) {
@@ -744,13 +746,13 @@ TEST(ScenarioTest, DisturbanceErrorsNameThePath) {
 
 TEST(ScenarioTest, ReservedSectionHasNoKeysYet) {
   json doc = ValidDoc();
-  doc["control"] = {{"k_a_Nm", 1e-3}};
+  doc["targets"] = {{"max_displacement_m", 15}};
   const Caught c = ErrorOf(doc);
   EXPECT_EQ(c.what,
-            "paper.json: control: unexpected key 'k_a_Nm': section 'control' is reserved for a "
-            "later version and has no keys yet");
-  EXPECT_EQ(c.path, "control");
-  doc["control"] = json::object();
+            "paper.json: targets: unexpected key 'max_displacement_m': section 'targets' is "
+            "reserved for a later version and has no keys yet");
+  EXPECT_EQ(c.path, "targets");
+  doc["targets"] = json::object();
   doc["simulation"] = json::array();
   EXPECT_EQ(ErrorOf(doc).what, "paper.json: simulation: expected an object, found an empty array");
 }

@@ -13,6 +13,7 @@
 #include "acsroute/guidance.hpp"
 #include "acsroute/orbit.hpp"
 #include "acsroute/route.hpp"
+#include "acsroute/simulation.hpp"
 #include "acsroute/spacecraft.hpp"
 
 namespace acsroute {
@@ -43,9 +44,11 @@ struct Scenario {
   Limits limits;
   /// Sections reserved for later issues; the loader accepts them only as empty objects today.
   DisturbanceModel disturbances;  ///< section "disturbances" (docs/scenario-format.md)
-  nlohmann::json targets = nlohmann::json::object();
-  nlohmann::json control = nlohmann::json::object();
-  nlohmann::json simulation = nlohmann::json::object();
+  nlohmann::json targets = nlohmann::json::object();  ///< reserved: accepted only as {}
+  ControllerOptions control;                          ///< section "control"
+  bool control_gains_given = false;                   ///< k_a_Nm and k_omega_Nms were given
+  SimulationOptions simulation;                       ///< section "simulation"
+  WheelAssembly wheel_assembly;  ///< from satellite.wheels and simulation.wheels
 
   /// Reference synthesis options from imaging + limits.
   ReferenceOptions reference_options() const;

@@ -32,3 +32,15 @@ void SetupCheck(CLI::App& app, CheckOptions& opt);
 int RunCheck(const CheckOptions& opt);
 
 }  // namespace acsroute::cli
+
+namespace acsroute::cli {
+
+struct SimulateOptions {
+  std::string scenario;
+  bool json = false;
+  std::string csv;
+};
+void SetupSimulate(CLI::App& app, SimulateOptions& opt);
+int RunSimulate(const SimulateOptions& opt);
+
+}  // namespace acsroute::cli

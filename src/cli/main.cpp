@@ -23,6 +23,11 @@ int main(int argc, char** argv) {
                                  "feasibility screen: curvature bound, wheel torque and "
                                  "momentum, geometry, with margins"),
              chk);
+  SimulateOptions sim;
+  SetupSimulate(*app.add_subcommand("simulate",
+                                    "closed-loop nonlinear simulation under law (7) "
+                                    "with disturbances and actuator limits"),
+                sim);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -32,6 +37,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("reference")) return RunReference(ref);
     if (app.got_subcommand("check")) return RunCheck(chk);
+    if (app.got_subcommand("simulate")) return RunSimulate(sim);
   } catch (const acsroute::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kBadInput;

@@ -1,0 +1,128 @@
+#pragma once
+/// @file simulation.hpp
+/// Closed-loop simulation (issue "acsroute simulate"): the nonlinear rigid body with reaction
+/// wheels under the paper's law (7), disturbances, actuator limits, and the image-quality outputs
+/// of sec. 3.4 computed exactly (ray-ellipsoid intersection of the actual boresight, image
+/// velocity of the actual central image point). Layer: simulation.
+
+#include <Eigen/Dense>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "acsroute/disturbances.hpp"
+#include "acsroute/dynamics.hpp"
+#include "acsroute/guidance.hpp"
+#include "acsroute/spacecraft.hpp"
+
+namespace acsroute {
+
+/// Law (7) and its implementation.
+struct ControllerOptions {
+  double k_a = 1e-2;      ///< [N m] attitude gain k_a (> 0)
+  double k_omega = 5e-2;  ///< [N m s] rate gain k_omega (> 0)
+  /// The controller knows M_ext (feed-forward of the environmental torques); the paper's case
+  /// 3.2 (default) leaves it unknown.
+  bool disturbances_known = false;
+  /// [Hz] control rate with zero-order hold of the wheel torques; 0: continuous (the law at every
+  /// integrator stage).
+  double rate = 10.0;
+  void Validate() const;  ///< throws std::invalid_argument naming the field
+};
+
+enum class Integrator { kRk4, kDormandPrince };
+
+struct SimulationOptions {
+  Integrator integrator = Integrator::kRk4;
+  double step = 0.02;            ///< [s] RK4 step (divides the control period)
+  double rel_tol = 1e-10;        ///< Dormand-Prince relative tolerance (abs = rel_tol * 1e-2)
+  double output_interval = 0.1;  ///< [s] spacing of the outputs (summary maxima and CSV rows)
+  /// Initial attitude error, Euler angles 2-3-1 of F = R_CR (alpha1, alpha2, alpha3) [rad], and
+  /// relative rate w_RC_C [rad/s]; zero: start aligned with zero relative rate (the paper's case).
+  Eigen::Vector3d initial_attitude_error = Eigen::Vector3d::Zero();
+  Eigen::Vector3d initial_rate_error = Eigen::Vector3d::Zero();
+  bool open_loop = false;  ///< controller off (wheel torques zero): the plant alone
+  bool gravity_gradient = true, aerodynamic = true, inertia_error = true;  ///< plant switches
+  /// [N m] an extra external torque, constant in B, unknown to the controller (what-if studies,
+  /// and the steady-error test of M/(2 k_a)).
+  Eigen::Vector3d extra_torque_B = Eigen::Vector3d::Zero();
+  void Validate() const;
+};
+
+/// One output row.
+struct SimulationRow {
+  double t = 0;
+  Eigen::Vector3d euler_231 = Eigen::Vector3d::Zero();  ///< [rad] alpha1..3 of F = R_CR
+  Eigen::Vector3d w_RC_C = Eigen::Vector3d::Zero();     ///< [rad/s] relative rate, camera axes
+  double displacement = 0;                              ///< [m] |p_EoT actual - p_EoT desired|
+  double dV_along = 0;  ///< [m/s] dV2, image-velocity error along the scan (focal plane)
+  double dV_cross = 0;  ///< [m/s] dV3, across the scan
+  Eigen::Vector3d commanded_B = Eigen::Vector3d::Zero();  ///< [N m] M_ctrl commanded
+  Eigen::Vector3d applied_B = Eigen::Vector3d::Zero();    ///< [N m] M_ctrl applied
+  WheelVector h;                                          ///< [N m s] wheel momenta
+  bool torque_saturated = false, in_deadband = false, momentum_saturated = false;
+  double lyapunov = 0;  ///< [J] V = w_rel.J w_rel / 2 + k_a (3 - tr A) (sec. 3.1)
+};
+
+struct SimulationSummary {
+  Eigen::Vector3d max_attitude_error = Eigen::Vector3d::Zero();  ///< [rad] per Euler angle
+  Eigen::Vector3d max_rate_error = Eigen::Vector3d::Zero();      ///< [rad/s] per camera axis
+  double max_displacement = 0;                                   ///< [m]
+  double max_dV_along = 0;                                       ///< [m/s]
+  double max_dV_cross = 0;                                       ///< [m/s]
+  double saturated_fraction = 0;  ///< of the control updates, any wheel torque-saturated
+  double deadband_fraction = 0;   ///< of the control updates, any command zeroed
+  double momentum_saturated_fraction = 0;
+  WheelVector max_wheel_momentum;      ///< [N m s] per wheel, max |h|
+  double max_lost_torque = 0;          ///< [N m] max |commanded - applied|
+  long steps = 0;                      ///< integrator steps taken
+  long rejected_steps = 0;             ///< Dormand-Prince only
+  double duration = 0;                 ///< [s]
+  std::optional<std::string> failure;  ///< e.g. the boresight left the Earth
+};
+
+/// Everything the simulation needs besides the reference.
+struct SimulationModel {
+  const ReferenceGenerator& gen;
+  const ReferenceTrajectory& reference;  ///< synthesised over the span (dense output used)
+  const Spacecraft& spacecraft;          ///< nominal model (the controller's J)
+  const DisturbanceModel& disturbances;  ///< the plant's true inertia is J + dJ
+  WheelAssembly wheels;
+};
+
+/// The commanded control torque of law (7) [N m] in B, for the body state (R_IB, w_IB_B) and the
+/// reference at the same time; M_ext_B is subtracted only if `opt.disturbances_known`.
+/// Also returns A = R_BD (D: desired body frame) and w_rel = w_DB_B through the pointers.
+Eigen::Vector3d ControlLaw7(const ControllerOptions& opt, const Eigen::Matrix3d& J_B,
+                            const Eigen::Matrix3d& R_BC, const Eigen::Matrix3d& R_IB,
+                            const Eigen::Vector3d& w_IB_B, const ReferenceSample& ref,
+                            const Eigen::Vector3d& M_ext_B, Eigen::Matrix3d* A = nullptr,
+                            Eigen::Vector3d* w_rel = nullptr);
+
+/// Euler angles (alpha1, alpha2, alpha3) of the 2-3-1 sequence of sec. 3.2 from a rotation
+/// matrix laid out as the paper's A (a12 = sin alpha3, a11 = cos alpha2 cos alpha3, ...).
+Eigen::Vector3d EulerAngles231(const Eigen::Matrix3d& A);
+/// The rotation with those Euler angles (inverse of EulerAngles231).
+Eigen::Matrix3d RotationFromEuler231(const Eigen::Vector3d& alpha);
+
+/// Image-quality outputs at one instant, exact (sec. 3.4): the actual observation point from the
+/// nearest root of the boresight ray with the ellipsoid, its displacement from the desired target,
+/// and the image-velocity errors of the central image point in the focal plane.
+struct ImageQuality {
+  bool hit = false;                                   ///< the boresight meets the Earth
+  Eigen::Vector3d p_EoT_E = Eigen::Vector3d::Zero();  ///< [m] actual observation point
+  double displacement = 0;                            ///< [m]
+  double dV_along = 0, dV_cross = 0;                  ///< [m/s]
+};
+ImageQuality EvaluateImageQuality(const EarthModel& earth, const Camera& camera, double t,
+                                  const Eigen::Matrix3d& R_IC, const Eigen::Vector3d& w_IC_I,
+                                  const Eigen::Vector3d& p_IoS_I, const Eigen::Vector3d& v_IoS_I,
+                                  const Eigen::Vector3d& p_EoT_desired_E);
+
+/// Runs the simulation over the reference's span. `on_row` (optional) receives every output row
+/// as it is produced (for streaming CSV; memory stays constant).
+SimulationSummary Simulate(const SimulationModel& model, const ControllerOptions& controller,
+                           const SimulationOptions& options,
+                           const std::function<void(const SimulationRow&)>& on_row = {});
+
+}  // namespace acsroute

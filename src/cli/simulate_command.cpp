@@ -1,0 +1,47 @@
+#include <fmt/format.h>
+
+#include <optional>
+
+#include "acsroute/input_error.hpp"
+#include "acsroute/scenario.hpp"
+#include "acsroute/simulation.hpp"
+#include "acsroute/simulation_io.hpp"
+#include "commands.hpp"
+
+namespace acsroute::cli {
+
+void SetupSimulate(CLI::App& app, SimulateOptions& opt) {
+  app.add_option("SCENARIO", opt.scenario, "scenario JSON file")->required();
+  app.add_flag("--json", opt.json, "print the summary as JSON (stable keys, units in names)");
+  app.add_option("--csv", opt.csv, "stream the time series to this CSV file");
+}
+
+int RunSimulate(const SimulateOptions& opt) {
+  const Scenario sc = LoadScenario(opt.scenario);
+  if (!sc.control_gains_given)
+    throw InputError::Detail(sc.source, "control",
+                             "simulate needs gains: give 'k_a_Nm' and 'k_omega_Nms' (or run "
+                             "'acsroute tune' to choose them)");
+  const ReferenceGenerator gen = sc.reference_generator();
+  const ReferenceTrajectory ref = SynthesizeReference(gen, sc.reference_options());
+  if (ref.failure) {
+    fmt::print(stderr, "error: {}: the reference motion cannot be built: {}\n", sc.source,
+               ref.failure->message);
+    return kInfeasible;
+  }
+  const SimulationModel model{gen, ref, sc.spacecraft, sc.disturbances, sc.wheel_assembly};
+  std::optional<SimulationCsvWriter> csv;
+  if (!opt.csv.empty()) csv.emplace(opt.csv, sc.wheel_assembly.size());
+  const SimulationSummary s =
+      Simulate(model, sc.control, sc.simulation, [&](const SimulationRow& r) {
+        if (csv) csv->Write(r);
+      });
+  if (csv) csv->Finish();
+  if (opt.json)
+    fmt::print("{}\n", SimulationSummaryJson(sc, sc.control, s).dump(2));
+  else
+    fmt::print("{}", SimulationSummaryText(sc, sc.control, s));
+  return s.failure ? kInfeasible : kOk;
+}
+
+}  // namespace acsroute::cli
