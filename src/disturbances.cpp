@@ -67,26 +67,40 @@ Eigen::Vector3d InertiaErrorTorque_B(const Eigen::Matrix3d& dJ, const Eigen::Vec
   return -(w.cross(dJ * w) + dJ * wdot);
 }
 
+EnvironmentState EnvironmentAt(const DisturbanceModel& model, const EarthModel& earth,
+                               const Eigen::Vector3d& p_IoS_I, const Eigen::Vector3d& v_IoS_I,
+                               double t) {
+  EnvironmentState e;
+  e.p_IoS_I = p_IoS_I;
+  if (!model.aerodynamic.enabled) return e;
+  e.v_rel_I = VelocityRelativeToAtmosphere_I(earth, p_IoS_I, v_IoS_I);
+  if (model.aerodynamic.fixed_density) {
+    e.density = *model.aerodynamic.fixed_density;
+  } else {
+    const Eigen::Vector3d p_E = earth.R_IE(t).transpose() * p_IoS_I;
+    e.density = ExponentialAtmosphereDensity(CartesianToGeodetic(earth.ellipsoid, p_E).h);
+  }
+  return e;
+}
+
+DisturbanceTorques EnvironmentalTorques(const DisturbanceModel& model, const EarthModel& earth,
+                                        const Eigen::Matrix3d& J_B, const Eigen::Matrix3d& R_BI,
+                                        const EnvironmentState& env) {
+  DisturbanceTorques d;
+  if (model.gravity_gradient)
+    d.gravity_gradient_B =
+        GravityGradientTorque_B(earth.mu, R_BI * env.p_IoS_I, J_B + model.inertia_error_B);
+  if (model.aerodynamic.enabled)
+    d.aerodynamic_B = AerodynamicTorque_B(model.aerodynamic, env.density, R_BI * env.v_rel_I);
+  return d;
+}
+
 DisturbanceTorques EnvironmentalTorques(const DisturbanceModel& model, const EarthModel& earth,
                                         const Eigen::Matrix3d& J_B, const Eigen::Matrix3d& R_BI,
                                         const Eigen::Vector3d& p_IoS_I,
                                         const Eigen::Vector3d& v_IoS_I, double t) {
-  DisturbanceTorques d;
-  if (model.gravity_gradient)
-    d.gravity_gradient_B =
-        GravityGradientTorque_B(earth.mu, R_BI * p_IoS_I, J_B + model.inertia_error_B);
-  if (model.aerodynamic.enabled) {
-    double rho;
-    if (model.aerodynamic.fixed_density) {
-      rho = *model.aerodynamic.fixed_density;
-    } else {
-      const Eigen::Vector3d p_E = earth.R_IE(t).transpose() * p_IoS_I;
-      rho = ExponentialAtmosphereDensity(CartesianToGeodetic(earth.ellipsoid, p_E).h);
-    }
-    d.aerodynamic_B = AerodynamicTorque_B(
-        model.aerodynamic, rho, R_BI * VelocityRelativeToAtmosphere_I(earth, p_IoS_I, v_IoS_I));
-  }
-  return d;
+  return EnvironmentalTorques(model, earth, J_B, R_BI,
+                              EnvironmentAt(model, earth, p_IoS_I, v_IoS_I, t));
 }
 
 }  // namespace acsroute

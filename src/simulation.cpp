@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -159,11 +160,38 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
     x.h = A.transpose() * (A * A.transpose()).inverse() * need;
   }
 
-  auto env_torque = [&](double t, const PlantState& s) -> Eigen::Vector3d {
+  // The attitude-independent environment depends on t only: RK4 evaluates it at t, t + h/2
+  // (twice) and t + h, and the next step starts at t + h, so two cached times halve the work.
+  struct EnvCache {
+    double t = NAN;
+    EnvironmentState env;
+  };
+  std::array<EnvCache, 2> env_cache;
+  int env_next = 0;
+  auto environment = [&](double t) -> const EnvironmentState& {
+    for (const EnvCache& c : env_cache)
+      if (c.t == t) return c.env;
+    EnvCache& c = env_cache[env_next];
+    env_next ^= 1;
     const OrbitState os = orbit.StateAt(t);
+    c.t = t;
+    c.env = EnvironmentAt(dist, earth, os.p_IoS_I, os.v_IoS_I, t);
+    return c.env;
+  };
+  auto env_torque = [&](double t, const PlantState& s) -> Eigen::Vector3d {
     const Eigen::Matrix3d R_BI = s.q_IB.toRotationMatrix().transpose();
-    return EnvironmentalTorques(dist, earth, J_true, R_BI, os.p_IoS_I, os.v_IoS_I, t).total_B() +
+    return EnvironmentalTorques(dist, earth, J_true, R_BI, environment(t)).total_B() +
            opt.extra_torque_B;
+  };
+  // The reference at the control and output instants (often the same instant): one slot.
+  double ref_t = NAN;
+  ReferenceSample ref_s;
+  auto reference_at = [&](double t) -> const ReferenceSample& {
+    if (t != ref_t) {
+      ref_s = ref.At(m.gen, std::min(t, t_end));
+      ref_t = t;
+    }
+    return ref_s;
   };
 
   SimulationSummary sum;
@@ -180,7 +208,7 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
       *cmd = Eigen::Vector3d::Zero();
       return a;
     }
-    const ReferenceSample r = ref.At(m.gen, std::min(t, t_end));
+    const ReferenceSample& r = reference_at(t);
     const Eigen::Vector3d M_ext =
         ctl.disturbances_known ? env_torque(t, s) : Eigen::Vector3d::Zero();
     *cmd = ControlLaw7(ctl, J_nom, R_BC, s.q_IB.toRotationMatrix(), s.w_IB_B, r, M_ext);
@@ -195,7 +223,7 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
 
   Eigen::Vector3d last_cmd = Eigen::Vector3d::Zero();
   auto emit = [&](double t, const PlantState& s) {
-    const ReferenceSample r = ref.At(m.gen, std::min(t, t_end));
+    const ReferenceSample& r = reference_at(t);
     SimulationRow row;
     row.t = t;
     const Eigen::Matrix3d R_IB = s.q_IB.toRotationMatrix();

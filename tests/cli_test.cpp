@@ -171,3 +171,46 @@ TEST(Cli, CheckBadInputIsExitCode2) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, SimulatePaperL1000JsonKeysAndDisplacementBelow15m) {
+  const std::filesystem::path csv = std::filesystem::temp_directory_path() /
+                                    ("acsroute_sim_" + std::to_string(::getpid()) + ".csv");
+  const RunResult r =
+      RunCli("simulate " + kSrc + "/scenarios/paper-l1000.json --json --csv " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"max_attitude_error_rad", "max_rate_error_rad_s", "max_displacement_m",
+        "max_image_velocity_error_along_m_s", "max_image_velocity_error_cross_m_s",
+        "saturated_fraction", "max_wheel_momentum_Nms", "steps"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["max_attitude_error_rad"].size(), 3u);
+  // The paper's statement for l = 1000 (sec. 4): displacement below 15 m.
+  EXPECT_LT(j["max_displacement_m"].get<double>(), 15.0);
+  EXPECT_EQ(j["saturated_fraction"].get<double>(), 0.0);
+  std::ifstream in(csv);
+  std::string line;
+  int rows = -1;  // header
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 3001);  // 300 s at the 0.1 s output interval
+  std::filesystem::remove(csv);
+}
+
+TEST(Cli, SimulateWithoutGainsIsExitCode2) {
+  const std::filesystem::path f = std::filesystem::temp_directory_path() /
+                                  ("acsroute_nogain_" + std::to_string(::getpid()) + ".json");
+  {
+    std::ifstream in(kSrc + "/scenarios/paper-l1000.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    j.erase("control");
+    std::ofstream(f) << j.dump(2);
+  }
+  const RunResult r = RunCli("simulate " + f.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("control: simulate needs gains"), std::string::npos) << r.err;
+  std::filesystem::remove(f);
+}
+
+}  // namespace

@@ -74,6 +74,22 @@ struct DisturbanceTorques {
   Eigen::Vector3d total_B() const { return gravity_gradient_B + aerodynamic_B + inertia_error_B; }
 };
 
+/// The attitude-independent part of the environment at one instant: position, velocity relative
+/// to the atmosphere, density. Computing it once per time lets several attitudes (integrator
+/// stages) share it.
+struct EnvironmentState {
+  Eigen::Vector3d p_IoS_I = Eigen::Vector3d::Zero();  ///< [m]
+  Eigen::Vector3d v_rel_I = Eigen::Vector3d::Zero();  ///< [m/s] relative to the atmosphere
+  double density = 0.0;                               ///< [kg/m^3]
+};
+EnvironmentState EnvironmentAt(const DisturbanceModel& model, const EarthModel& earth,
+                               const Eigen::Vector3d& p_IoS_I, const Eigen::Vector3d& v_IoS_I,
+                               double t);
+/// Environmental torques at attitude R_BI in a given environment state (see below).
+DisturbanceTorques EnvironmentalTorques(const DisturbanceModel& model, const EarthModel& earth,
+                                        const Eigen::Matrix3d& J_B, const Eigen::Matrix3d& R_BI,
+                                        const EnvironmentState& env);
+
 /// Environmental torques (gravity gradient with the true inertia J_B + dJ, aerodynamic with the
 /// density at the current geodetic height) at a state: R_BI rotation I -> B, p_IoS_I [m],
 /// v_IoS_I [m/s], time t [s] (for the Earth's rotation). The inertia-error torque is left zero:
