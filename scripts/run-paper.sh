@@ -10,7 +10,10 @@ mkdir -p reports
 # The feasibility screen exits 1 for an infeasible route; the paper's l = 1000 route is feasible.
 ./build/acsroute check scenarios/paper-l1000.json | tee reports/paper-l1000-check.txt
 ./build/acsroute check scenarios/paper-l1000.json --json > reports/paper-l1000-check.json
+./build/acsroute simulate scenarios/paper-l1000.json --csv reports/paper-l1000-simulation.csv \
+  | tee reports/paper-l1000-simulation.txt
+./build/acsroute simulate scenarios/paper-l1000.json --json > reports/paper-l1000-simulation.json
 ./build/acsroute reference scenarios/paper-l1000.json --csv reports/paper-l1000-reference.csv \
   | tee reports/paper-l1000-reference.txt
 ./build/acsroute reference scenarios/paper-l1000.json --json > reports/paper-l1000-reference.json
-echo "wrote reports/paper-l1000-check.{txt,json} and reports/paper-l1000-reference.{txt,json,csv}"
+echo "wrote reports/paper-l1000-{check,simulation,reference}.{txt,json} (+ CSV time series)"
