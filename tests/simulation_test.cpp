@@ -153,6 +153,20 @@ TEST(Simulation, ImageVelocityErrorVanishesOnTheReferenceAndGrowsLinearly) {
   EXPECT_NEAR(q.dV_cross, 0.0, 1e-12);
 }
 
+TEST(Simulation, OpenLoopLeavesTheWheelsAloneAndTheBodyDrifts) {
+  // Controller off: no motor torque, so every wheel keeps its initial momentum exactly, no
+  // torque is commanded, and the body (which needs torque to follow the reference) drifts off it.
+  IdealSetup s(30.0);
+  s.opt.open_loop = true;
+  std::vector<SimulationRow> rows;
+  ASSERT_FALSE(s.Run(&rows).failure);
+  for (const SimulationRow& r : rows) {
+    EXPECT_EQ(r.commanded_B.norm(), 0.0);
+    EXPECT_EQ(r.h, rows.front().h);  // h' = tau = 0: bit-identical
+  }
+  EXPECT_GT(rows.back().euler_231.norm(), 1e-4);  // reference acceleration ~5e-5 rad/s^2 over 30 s
+}
+
 TEST(Simulation, EulerAngles231RoundTrip) {
   const Eigen::Vector3d a(0.1, -0.2, 0.3);
   const Eigen::Matrix3d A = RotationFromEuler231(a);
