@@ -255,52 +255,40 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen, const Referenc
     add(c);
   }
 
-  // 2. Torque per wheel (hard).
-  bool torque_ok = true;
-  for (int i = 0; i < 3; ++i) {
-    const Peak pk = peak([i](const Demand& d) { return d.wheel_torque_B[i]; });
-    const Peak pr = peak([i](const Demand& d) { return d.rigid_body_torque_B[i]; });
-    res.max_wheel_torque_B[i] = pk.value;
-    res.max_rigid_body_torque_B[i] = pr.value;
-    // With no samples (geometry failed at the start) nothing was evaluated: not passed.
-    Check c{fmt::format("torque_{}", kAxis[i]),
+  // 2-3. Torque and momentum per wheel (hard). With no samples (geometry failed at the start)
+  // nothing was evaluated: not passed, and no reason of their own (the geometry's explains).
+  auto wheel_check = [&](const std::string& name, int i, const Peak& pk, double limit,
+                         const char* unit, const char* verb) {
+    Check c{name,
             pk.value,
-            M0,
-            "N m",
-            UpperMargin(pk.value, M0),
-            n > 0 && pk.value <= M0,
-            true,
-            pk.t,
-            pk.p,
-            pk.target,
-            {}};
-    if (!c.passed) torque_ok = false;
-    if (!c.passed && n > 0) {
-      c.reason = fmt::format("wheel {} must deliver {:.3e} N m at {}, above its {:.3e} N m",
-                             kAxis[i], pk.value, Where(earth, pk.t, pk.target), M0);
-    }
-    add(c);
-  }
-  // 3. Momentum per wheel (hard).
-  const double Hmax = sc.wheels.max_momentum;
-  for (int i = 0; i < 3; ++i) {
-    const Peak pk = peak([i](const Demand& d) { return d.wheel_momentum_B[i]; });
-    res.max_wheel_momentum_B[i] = pk.value;
-    Check c{fmt::format("momentum_{}", kAxis[i]),
-            pk.value,
-            Hmax,
-            "N m s",
-            UpperMargin(pk.value, Hmax),
-            n > 0 && pk.value <= Hmax,
+            limit,
+            unit,
+            UpperMargin(pk.value, limit),
+            n > 0 && pk.value <= limit,
             true,
             pk.t,
             pk.p,
             pk.target,
             {}};
     if (!c.passed && n > 0)
-      c.reason = fmt::format("wheel {} must store {:.3e} N m s at {}, above its {:.3e} N m s",
-                             kAxis[i], pk.value, Where(earth, pk.t, pk.target), Hmax);
+      c.reason = fmt::format("wheel {} must {} {:.3e} {} at {}, above its {:.3e} {}", kAxis[i],
+                             verb, pk.value, unit, Where(earth, pk.t, pk.target), limit, unit);
     add(c);
+    return c.passed;
+  };
+  bool torque_ok = true;
+  for (int i = 0; i < 3; ++i) {
+    const Peak pk = peak([i](const Demand& d) { return d.wheel_torque_B[i]; });
+    res.max_wheel_torque_B[i] = pk.value;
+    res.max_rigid_body_torque_B[i] =
+        peak([i](const Demand& d) { return d.rigid_body_torque_B[i]; }).value;
+    torque_ok &= wheel_check(fmt::format("torque_{}", kAxis[i]), i, pk, M0, "N m", "deliver");
+  }
+  for (int i = 0; i < 3; ++i) {
+    const Peak pk = peak([i](const Demand& d) { return d.wheel_momentum_B[i]; });
+    res.max_wheel_momentum_B[i] = pk.value;
+    wheel_check(fmt::format("momentum_{}", kAxis[i]), i, pk, sc.wheels.max_momentum, "N m s",
+                "store");
   }
   for (std::size_t k = 0; k < n; ++k)
     for (int i = 0; i < 3; ++i)

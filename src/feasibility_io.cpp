@@ -4,13 +4,14 @@
 
 #include <cmath>
 
+#include "json_number.hpp"
+
 namespace acsroute {
 namespace {
+using detail::JsonNumber;
+using detail::JsonVector;
 
 constexpr double kDeg = 180.0 / M_PI;
-
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-nlohmann::json Vec(const Eigen::Vector3d& v) { return {Num(v.x()), Num(v.y()), Num(v.z())}; }
 
 }  // namespace
 
@@ -23,43 +24,43 @@ nlohmann::json FeasibilityJson(const Scenario& sc, const FeasibilityResult& r) {
     const Geodetic g = CartesianToGeodetic(sc.earth.ellipsoid, c.worst_p_EoT_E);
     const bool have_point = c.worst_p_EoT_E.norm() > 0;
     checks.push_back({{"name", c.name},
-                      {"value", Num(c.value)},
-                      {"limit", Num(c.limit)},
+                      {"value", JsonNumber(c.value)},
+                      {"limit", JsonNumber(c.limit)},
                       {"unit", c.unit},
-                      {"margin", c.margin ? Num(*c.margin) : nlohmann::json()},
+                      {"margin", c.margin ? JsonNumber(*c.margin) : nlohmann::json()},
                       {"passed", c.passed},
                       {"hard", c.hard},
-                      {"worst_t_s", Num(c.worst_t)},
-                      {"worst_p", Num(c.worst_p)},
-                      {"worst_lat_deg", have_point ? Num(g.lat * kDeg) : nlohmann::json()},
-                      {"worst_lon_deg", have_point ? Num(g.lon * kDeg) : nlohmann::json()}});
+                      {"worst_t_s", JsonNumber(c.worst_t)},
+                      {"worst_p", JsonNumber(c.worst_p)},
+                      {"worst_lat_deg", have_point ? JsonNumber(g.lat * kDeg) : nlohmann::json()},
+                      {"worst_lon_deg", have_point ? JsonNumber(g.lon * kDeg) : nlohmann::json()}});
   }
   j["checks"] = checks;
   j["reasons"] = r.reasons;
-  j["curvature_bound_per_m"] = Num(r.curvature_bound);
-  j["max_route_curvature_per_m"] = Num(r.max_route_curvature);
-  j["max_route_curvature_e1_per_m"] = Num(r.max_route_curvature_e1);
-  j["omega_max_rad_s"] = Num(r.omega_max);
+  j["curvature_bound_per_m"] = JsonNumber(r.curvature_bound);
+  j["max_route_curvature_per_m"] = JsonNumber(r.max_route_curvature);
+  j["max_route_curvature_e1_per_m"] = JsonNumber(r.max_route_curvature_e1);
+  j["omega_max_rad_s"] = JsonNumber(r.omega_max);
   j["curvature_agrees_with_torque"] = r.curvature_agrees_with_torque;
-  j["max_required_torque_Nm"] = Vec(r.max_wheel_torque_B);
-  j["max_rigid_body_torque_Nm"] = Vec(r.max_rigid_body_torque_B);
-  j["max_wheel_momentum_Nms"] = Vec(r.max_wheel_momentum_B);
-  j["max_disturbance_torque_Nm"] = Vec(r.max_disturbance_B);
-  j["deadband_fraction"] = Vec(r.deadband_fraction);
+  j["max_required_torque_Nm"] = JsonVector(r.max_wheel_torque_B);
+  j["max_rigid_body_torque_Nm"] = JsonVector(r.max_rigid_body_torque_B);
+  j["max_wheel_momentum_Nms"] = JsonVector(r.max_wheel_momentum_B);
+  j["max_disturbance_torque_Nm"] = JsonVector(r.max_disturbance_B);
+  j["deadband_fraction"] = JsonVector(r.deadband_fraction);
   if (r.geometry_failure)
     j["geometry_failure"] = {{"kind", GeometryFailureName(r.geometry_failure->kind)},
-                             {"t_s", Num(r.geometry_failure->t)},
-                             {"p", Num(r.geometry_failure->p)},
+                             {"t_s", JsonNumber(r.geometry_failure->t)},
+                             {"p", JsonNumber(r.geometry_failure->p)},
                              {"message", r.geometry_failure->message}};
   else
     j["geometry_failure"] = nullptr;
   j["reference"] = {
-      {"duration_s", Num(r.reference.duration)},
+      {"duration_s", JsonNumber(r.reference.duration)},
       {"samples", r.reference.samples},
-      {"max_reference_rate_rad_s", Num(r.reference.max_reference_rate)},
-      {"max_reference_acceleration_rad_s2", Num(r.reference.max_reference_acceleration)},
-      {"max_off_nadir_deg", Num(r.reference.max_off_nadir * kDeg)},
-      {"min_sin_zeta", Num(r.reference.min_sin_zeta)}};
+      {"max_reference_rate_rad_s", JsonNumber(r.reference.max_reference_rate)},
+      {"max_reference_acceleration_rad_s2", JsonNumber(r.reference.max_reference_acceleration)},
+      {"max_off_nadir_deg", JsonNumber(r.reference.max_off_nadir * kDeg)},
+      {"min_sin_zeta", JsonNumber(r.reference.min_sin_zeta)}};
   return j;
 }
 

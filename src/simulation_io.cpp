@@ -6,34 +6,36 @@
 #include <system_error>
 
 #include "acsroute/input_error.hpp"
+#include "json_number.hpp"
 
 namespace acsroute {
 namespace {
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-nlohmann::json Vec(const Eigen::Vector3d& v) { return {Num(v.x()), Num(v.y()), Num(v.z())}; }
+using detail::JsonNumber;
+using detail::JsonVector;
 }  // namespace
 
 nlohmann::json SimulationSummaryJson(const Scenario& sc, const ControllerOptions& ctl,
                                      const SimulationSummary& s) {
   nlohmann::json j;
   j["scenario"] = sc.name;
-  j["k_a_Nm"] = Num(ctl.k_a);
-  j["k_omega_Nms"] = Num(ctl.k_omega);
-  j["max_attitude_error_rad"] = Vec(s.max_attitude_error);
-  j["max_rate_error_rad_s"] = Vec(s.max_rate_error);
-  j["max_displacement_m"] = Num(s.max_displacement);
-  j["max_image_velocity_error_along_m_s"] = Num(s.max_dV_along);
-  j["max_image_velocity_error_cross_m_s"] = Num(s.max_dV_cross);
-  j["saturated_fraction"] = Num(s.saturated_fraction);
-  j["deadband_fraction"] = Num(s.deadband_fraction);
-  j["momentum_saturated_fraction"] = Num(s.momentum_saturated_fraction);
+  j["k_a_Nm"] = JsonNumber(ctl.k_a);
+  j["k_omega_Nms"] = JsonNumber(ctl.k_omega);
+  j["max_attitude_error_rad"] = JsonVector(s.max_attitude_error);
+  j["max_rate_error_rad_s"] = JsonVector(s.max_rate_error);
+  j["max_displacement_m"] = JsonNumber(s.max_displacement);
+  j["max_image_velocity_error_along_m_s"] = JsonNumber(s.max_dV_along);
+  j["max_image_velocity_error_cross_m_s"] = JsonNumber(s.max_dV_cross);
+  j["saturated_fraction"] = JsonNumber(s.saturated_fraction);
+  j["deadband_fraction"] = JsonNumber(s.deadband_fraction);
+  j["momentum_saturated_fraction"] = JsonNumber(s.momentum_saturated_fraction);
   nlohmann::json h = nlohmann::json::array();
-  for (int i = 0; i < s.max_wheel_momentum.size(); ++i) h.push_back(Num(s.max_wheel_momentum[i]));
+  for (int i = 0; i < s.max_wheel_momentum.size(); ++i)
+    h.push_back(JsonNumber(s.max_wheel_momentum[i]));
   j["max_wheel_momentum_Nms"] = h;
-  j["max_lost_torque_Nm"] = Num(s.max_lost_torque);
+  j["max_lost_torque_Nm"] = JsonNumber(s.max_lost_torque);
   j["steps"] = s.steps;
   j["rejected_steps"] = s.rejected_steps;
-  j["duration_s"] = Num(s.duration);
+  j["duration_s"] = JsonNumber(s.duration);
   j["failure"] = s.failure ? nlohmann::json(*s.failure) : nlohmann::json();
   return j;
 }
