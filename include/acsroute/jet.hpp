@@ -315,12 +315,11 @@ Jet<N> Compose(const Jet<M>& f, const Jet<N>& x) {
   return r;
 }
 
-/// Rotation about the third axis by the angle series theta: Rz(theta) * v, as a series.
-/// Rz(theta) = [[c, -s, 0], [s, c, 0], [0, 0, 1]].
+/// Rotation about the third axis given the series of sin(theta) and cos(theta):
+/// Rz(theta) * v with Rz(theta) = [[c, -s, 0], [s, c, 0], [0, 0, 1]]. Lets several vectors share
+/// one SinCos.
 template <int N>
-VJet<N> RotateZ(const Jet<N>& theta, const VJet<N>& v) {
-  Jet<N> s, c;
-  SinCos(theta, &s, &c);
+VJet<N> RotateZ(const Jet<N>& s, const Jet<N>& c, const VJet<N>& v) {
   VJet<N> r;
   for (int k = 0; k <= N; ++k) {
     double x = 0.0, y = 0.0;
@@ -331,6 +330,14 @@ VJet<N> RotateZ(const Jet<N>& theta, const VJet<N>& v) {
     r.c[k] = Eigen::Vector3d(x, y, v.c[k].z());
   }
   return r;
+}
+
+/// Rotation about the third axis by the angle series theta: Rz(theta) * v, as a series.
+template <int N>
+VJet<N> RotateZ(const Jet<N>& theta, const VJet<N>& v) {
+  Jet<N> s, c;
+  SinCos(theta, &s, &c);
+  return RotateZ(s, c, v);
 }
 
 }  // namespace acsroute
