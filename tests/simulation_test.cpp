@@ -129,6 +129,51 @@ TEST(Simulation, ExactDisplacementMatchesLinearisationToSecondOrder) {
   EXPECT_LT(err[0] / err[1], 125.0);
 }
 
+TEST(Simulation, ExactImageVelocityErrorsMatchLinearisationToSecondOrder) {
+  // sec. 3.4 to first order in an attitude error dpsi (rate unchanged): the point moves by dr
+  // (previous test), V_rel by (Omega_E - w) x dr, the axes by dpsi x e_i and the range by
+  // (e1, dr); so d[f (V_rel, c_i) / rho] = f/rho0 [((Omega_E - w) x dr, e_i) + (V_rel0, dpsi x
+  // e_i)]
+  // - f (V_rel0, e_i) (e1, dr) / rho0^2 -- the paper's dV2, dV3 with dr_s = dV_s = 0.
+  const Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  const ReferenceGenerator gen = sc.reference_generator();
+  const double t = 100.0, f = sc.spacecraft.camera.focal_length;
+  const ReferenceSample r = gen.Evaluate(t, sc.route->p_begin() + 2.3e-6 * t);
+  const Eigen::Matrix3d R_IE = sc.earth.R_IE(t);
+  const Eigen::Vector3d n_I = R_IE * SurfaceNormal(sc.earth.ellipsoid, r.p_EoT_E);
+  const Eigen::Vector3d e1 = r.R_IR.col(0), w_I = r.R_IR * r.w_IR_R;
+  const Eigen::Vector3d r_p0 = R_IE * r.p_EoT_E;
+  const Eigen::Vector3d v_rel0 = sc.earth.w_IE_I().cross(r_p0) - r.v_IoS_I - w_I.cross(r.p_ST_I);
+  std::vector<double> res_along, res_cross;
+  for (double eps : {1e-4, 1e-5}) {
+    const Eigen::Vector3d dpsi = eps * Eigen::Vector3d(-0.4, 0.7, 0.6).normalized();
+    const Eigen::Matrix3d R_IC = Eigen::AngleAxisd(dpsi.norm(), dpsi.normalized()) * r.R_IR;
+    const ImageQuality q = EvaluateImageQuality(sc.earth, sc.spacecraft.camera, t, R_IC, w_I,
+                                                r.p_IoS_I, r.v_IoS_I, r.p_EoT_E);
+    ASSERT_TRUE(q.hit);
+    const Eigen::Vector3d de1 = dpsi.cross(e1);
+    const Eigen::Vector3d dr = r.range * (de1 - e1 * n_I.dot(de1) / n_I.dot(e1));
+    auto lin = [&](int i) {
+      const Eigen::Vector3d ei = r.R_IR.col(i);
+      return f / r.range *
+                 ((sc.earth.w_IE_I() - w_I).cross(dr).dot(ei) + v_rel0.dot(dpsi.cross(ei))) -
+             f * v_rel0.dot(ei) * e1.dot(dr) / (r.range * r.range);
+    };
+    // On the reference both errors are rounding (previous test), so the exact errors are the
+    // exact changes.
+    res_along.push_back(std::abs(q.dV_along - lin(1)));
+    res_cross.push_back(std::abs(q.dV_cross - lin(2)));
+    EXPECT_LT(res_along.back(), 0.05 * std::abs(lin(1)) + 1e-15);
+    EXPECT_LT(res_cross.back(), 0.05 * std::abs(lin(2)) + 1e-15);
+  }
+  // Second order: 10x smaller error, ~100x smaller residual (60..140: the cubic term, and
+  // rounding of ~1e-17 m/s against residuals of ~1e-12 m/s at 1e-5 rad).
+  EXPECT_GT(res_along[0] / res_along[1], 60.0);
+  EXPECT_LT(res_along[0] / res_along[1], 140.0);
+  EXPECT_GT(res_cross[0] / res_cross[1], 60.0);
+  EXPECT_LT(res_cross[0] / res_cross[1], 140.0);
+}
+
 TEST(Simulation, ImageVelocityErrorVanishesOnTheReferenceAndGrowsLinearly) {
   // On the reference (camera = R, rate = w_IR) the exact image-velocity errors are those of
   // constraints (2): rounding. A rate error dw about the camera z axis moves the image along y by
