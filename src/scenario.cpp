@@ -759,17 +759,37 @@ SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels&
   return o;
 }
 
-json ParseReserved(const Section& top, const std::string& key) {
-  const auto s = top.OptionalChild(key);
-  if (!s) return json::object();
-  const json& j = top.Get(key);
-  if (!j.empty())
-    throw InputError::Detail(
-        top.file(), s->path(),
-        fmt::format("unexpected key '{}': section '{}' is reserved for a later version and has "
-                    "no keys yet",
-                    j.items().begin().key(), key));
-  return json::object();
+// Section "targets". Blur either as an image-velocity error or as smear in pixels; the line
+// period of a TDI camera is the time the image takes to move one pixel, so it must agree with
+// V = pixel pitch / line period (checked to 1%).
+Targets ParseTargets(const std::optional<Section>& s, const Camera& cam) {
+  Targets t;
+  if (!s) return t;
+  t.given = true;
+  s->AllowOnly({"max_displacement_m", "max_image_velocity_error_m_s", "blur", "required_margin"});
+  t.max_displacement = s->Number("max_displacement_m", Range::Above(0), t.max_displacement);
+  t.required_margin = s->Number("required_margin", Range::Closed(0, 10), 0.0);
+  s->AtMostOne("max_image_velocity_error_m_s", "blur");
+  if (s->Has("max_image_velocity_error_m_s"))
+    t.max_image_velocity_error = s->Number("max_image_velocity_error_m_s", Range::Above(0));
+  if (const auto b = s->OptionalChild("blur")) {
+    b->AllowOnly({"max_smear_px", "pixel_pitch_m", "tdi_stages", "line_period_s"});
+    const double smear = b->Number("max_smear_px", Range::Above(0));
+    const double pitch = b->Number("pixel_pitch_m", Range::Above(0));
+    const double stages = b->Number("tdi_stages", Range::Closed(1, 1024), 1.0);
+    if (stages != std::floor(stages))
+      throw b->Error("tdi_stages", "a whole number of stages", Num(stages));
+    const double v_line = pitch / cam.image_velocity;  // [s] one pixel at the required V
+    const double line = b->Number("line_period_s", Range::Above(0), v_line);
+    if (std::abs(line / v_line - 1.0) > 0.01)
+      throw b->Error("line_period_s",
+                     fmt::format("pixel_pitch_m / image_velocity_m_s = {:.6g} s (within 1%: the "
+                                 "image moves one pixel per line)",
+                                 v_line),
+                     Num(line));
+    t.max_image_velocity_error = smear * pitch / (stages * line);
+  }
+  return t;
 }
 
 }  // namespace
@@ -862,7 +882,7 @@ Scenario ParseScenario(const json& doc, const std::string& file,
   sc.imaging = ParseImaging(top.OptionalChild("imaging"));
   sc.limits = ParseLimits(top.OptionalChild("limits"));
   sc.disturbances = ParseDisturbances(top.OptionalChild("disturbances"), sc.spacecraft.J_B);
-  sc.targets = ParseReserved(top, "targets");
+  sc.targets = ParseTargets(top.OptionalChild("targets"), sc.spacecraft.camera);
   sc.control = ParseControl(top.OptionalChild("control"), &sc.control_gains_given);
   sc.simulation =
       ParseSimulation(top.OptionalChild("simulation"), sc.spacecraft.wheels, &sc.wheel_assembly);

@@ -744,17 +744,42 @@ TEST(ScenarioTest, DisturbanceErrorsNameThePath) {
             "'gravity_gradient'?)");
 }
 
-TEST(ScenarioTest, ReservedSectionHasNoKeysYet) {
+TEST(ScenarioTest, TargetsGivenDirectlyOrAsSmear) {
   json doc = ValidDoc();
-  doc["targets"] = {{"max_displacement_m", 15}};
-  const Caught c = ErrorOf(doc);
-  EXPECT_EQ(c.what,
-            "paper.json: targets: unexpected key 'max_displacement_m': section 'targets' is "
-            "reserved for a later version and has no keys yet");
-  EXPECT_EQ(c.path, "targets");
-  doc["targets"] = json::object();
-  doc["simulation"] = json::array();
-  EXPECT_EQ(ErrorOf(doc).what, "paper.json: simulation: expected an object, found an empty array");
+  const Scenario d = Parse(doc);
+  EXPECT_FALSE(d.targets.given);
+  EXPECT_EQ(d.targets.max_displacement, 15.0);
+  doc["targets"] = {
+      {"max_displacement_m", 10}, {"max_image_velocity_error_m_s", 2e-3}, {"required_margin", 0.2}};
+  Scenario s = Parse(doc);
+  EXPECT_TRUE(s.targets.given);
+  EXPECT_EQ(s.targets.max_displacement, 10.0);
+  EXPECT_EQ(s.targets.max_image_velocity_error, 2e-3);
+  EXPECT_EQ(s.targets.required_margin, 0.2);
+  // 0.5 px of smear with 7 um pixels over 16 TDI lines of 7e-6 / 0.05 = 1.4e-4 s each:
+  // 0.5 * 7e-6 / (16 * 1.4e-4) = 1.5625e-3 m/s.
+  doc["targets"] = {{"blur", {{"max_smear_px", 0.5}, {"pixel_pitch_m", 7e-6}, {"tdi_stages", 16}}}};
+  s = Parse(doc);
+  EXPECT_NEAR(s.targets.max_image_velocity_error, 1.5625e-3, 1e-18);
+}
+
+TEST(ScenarioTest, TargetErrorsNameThePath) {
+  json doc = ValidDoc();
+  doc["targets"] = {{"max_image_velocity_error_m_s", 1e-3},
+                    {"blur", {{"max_smear_px", 0.5}, {"pixel_pitch_m", 7e-6}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: targets: expected at most one of 'max_image_velocity_error_m_s' and "
+            "'blur', found both");
+  doc["targets"] = {
+      {"blur", {{"max_smear_px", 0.5}, {"pixel_pitch_m", 7e-6}, {"line_period_s", 1e-3}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: targets.blur.line_period_s: expected pixel_pitch_m / image_velocity_m_s "
+            "= 0.00014 s (within 1%: the image moves one pixel per line), found 0.001");
+  doc["targets"] = {
+      {"blur", {{"max_smear_px", 0.5}, {"pixel_pitch_m", 7e-6}, {"tdi_stages", 2.5}}}};
+  EXPECT_EQ(ErrorOf(doc).path, "targets.blur.tdi_stages");
+  doc["targets"] = {{"max_displacement_m", -1}};
+  EXPECT_EQ(ErrorOf(doc).path, "targets.max_displacement_m");
 }
 
 }  // namespace

@@ -24,6 +24,16 @@ struct Limits {
   double min_sin_zeta = std::sqrt(3.0) / 2.0;  ///< [-] "min_sin_zeta"
 };
 
+/// Image-quality requirements (section "targets"), converted once to SI.
+struct Targets {
+  double max_displacement = 15.0;  ///< [m] pointing: ground displacement (the paper's 15 m)
+  /// [m/s] blur: image-velocity error in the focal plane, given directly or as smear in pixels
+  /// (smear_px * pixel_pitch / exposure, exposure = tdi_stages * line_period).
+  double max_image_velocity_error = 1e-3;
+  double required_margin = 0.0;  ///< [-] the bounds must meet target / (1 + margin)
+  bool given = false;            ///< the section was present
+};
+
 /// Imaging span and sampling (section "imaging").
 struct Imaging {
   double start = 0.0;            ///< [s] "start_s", from the epoch
@@ -42,13 +52,12 @@ struct Scenario {
   std::shared_ptr<const Route> route;
   Imaging imaging;
   Limits limits;
-  /// Sections reserved for later issues; the loader accepts them only as empty objects today.
-  DisturbanceModel disturbances;  ///< section "disturbances" (docs/scenario-format.md)
-  nlohmann::json targets = nlohmann::json::object();  ///< reserved: accepted only as {}
-  ControllerOptions control;                          ///< section "control"
-  bool control_gains_given = false;                   ///< k_a_Nm and k_omega_Nms were given
-  SimulationOptions simulation;                       ///< section "simulation"
-  WheelAssembly wheel_assembly;  ///< from satellite.wheels and simulation.wheels
+  DisturbanceModel disturbances;     ///< section "disturbances" (docs/scenario-format.md)
+  Targets targets;                   ///< section "targets" (pointing and blur requirements)
+  ControllerOptions control;         ///< section "control"
+  bool control_gains_given = false;  ///< k_a_Nm and k_omega_Nms were given
+  SimulationOptions simulation;      ///< section "simulation"
+  WheelAssembly wheel_assembly;      ///< from satellite.wheels and simulation.wheels
 
   /// Reference synthesis options from imaging + limits.
   ReferenceOptions reference_options() const;
