@@ -125,13 +125,14 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
   const Camera& cam = m.spacecraft.camera;
   const Eigen::Matrix3d& R_BC = cam.R_BC;
   const Eigen::Matrix3d J_nom = m.spacecraft.J_B;
-  const Eigen::Matrix3d J_true =
-      opt.inertia_error ? Eigen::Matrix3d(J_nom + m.disturbances.inertia_error_B) : J_nom;
-  const Eigen::Matrix3d J_true_inv = J_true.inverse();
   DisturbanceModel dist = m.disturbances;
   dist.gravity_gradient = dist.gravity_gradient && opt.gravity_gradient;
   dist.aerodynamic.enabled = dist.aerodynamic.enabled && opt.aerodynamic;
-  dist.inertia_error_B = J_true - J_nom;
+  if (!opt.inertia_error) dist.inertia_error_B.setZero();
+  // The plant has J + dJ, the controller J. EnvironmentalTorques adds dJ to the J it is given,
+  // so it is always called with J_nom (the gravity gradient then acts on J + dJ, once).
+  const Eigen::Matrix3d J_true = J_nom + dist.inertia_error_B;
+  const Eigen::Matrix3d J_true_inv = J_true.inverse();
   const int nw = m.wheels.size();
 
   const double t0 = ref.samples.front().t, t_end = ref.samples.back().t;
@@ -180,7 +181,7 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
   };
   auto env_torque = [&](double t, const PlantState& s) -> Eigen::Vector3d {
     const Eigen::Matrix3d R_BI = s.q_IB.toRotationMatrix().transpose();
-    return EnvironmentalTorques(dist, earth, J_true, R_BI, environment(t)).total_B() +
+    return EnvironmentalTorques(dist, earth, J_nom, R_BI, environment(t)).total_B() +
            opt.extra_torque_B;
   };
   // The reference at the control and output instants (often the same instant): one slot.
