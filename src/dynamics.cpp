@@ -38,6 +38,10 @@ WheelAssembly WheelAssembly::ThreeAxis(const Wheels& w) {
   return UniformLimits(WheelAxes(Eigen::Matrix3d::Identity()), w);
 }
 
+WheelAssembly WheelAssembly::Custom(const Wheels& w, const WheelAxes& axes_B) {
+  return UniformLimits(axes_B, w);
+}
+
 WheelAssembly WheelAssembly::Pyramid4(const Wheels& w, double elevation) {
   WheelAxes axes(3, 4);
   const double cb = std::cos(elevation), sb = std::sin(elevation);

@@ -732,7 +732,7 @@ SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels&
   if (!s) return o;
   s->AllowOnly({"integrator", "step_s", "rel_tol", "output_interval_s",
                 "initial_attitude_error_deg", "initial_rate_error_rad_s", "open_loop", "wheels",
-                "pyramid_elevation_deg", "quantization_Nm"});
+                "pyramid_elevation_deg", "wheel_axes_B", "quantization_Nm"});
   o.integrator = s->Choice("integrator", {"rk4", "dormand_prince"}, std::string("rk4")) == "rk4"
                      ? Integrator::kRk4
                      : Integrator::kDormandPrince;
@@ -748,7 +748,32 @@ SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels&
   vec3("initial_rate_error_rad_s", 1.0, &o.initial_rate_error);
   o.open_loop = s->Bool("open_loop", false);
   const std::string kind =
-      s->Choice("wheels", {"three_axis", "pyramid4"}, std::string("three_axis"));
+      s->Choice("wheels", {"three_axis", "pyramid4", "custom"}, std::string("three_axis"));
+  if (kind != "custom" && s->Has("wheel_axes_B"))
+    throw s->Detail("wheel_axes_B", "applies only with \"wheels\": \"custom\"");
+  if (kind == "custom") {
+    // One row per wheel: its spin direction in B (normalised here).
+    const std::string key = "wheel_axes_B";
+    const json& rows = s->Get(key);
+    if (!rows.is_array() || rows.empty() || rows.size() > static_cast<std::size_t>(kMaxWheels))
+      throw s->Error(key, fmt::format("an array of 1 to {} directions [x, y, z]", kMaxWheels),
+                     DescribeJsonValue(rows));
+    WheelAxes axes(3, static_cast<Eigen::Index>(rows.size()));
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+      const auto v =
+          ReadNumbers(rows[j], s->file(), Index(s->PathOf(key), j), 3, "a direction [x, y, z]");
+      const Eigen::Vector3d a(v[0], v[1], v[2]);
+      if (!(a.norm() > 0))
+        throw InputError(s->file(), Index(s->PathOf(key), j), "a non-zero direction", "[0, 0, 0]");
+      axes.col(static_cast<Eigen::Index>(j)) = a.normalized();
+    }
+    *assembly = WheelAssembly::Custom(wheels, axes);
+    try {
+      assembly->Validate();
+    } catch (const std::invalid_argument& e) {
+      throw s->Detail(key, e.what());
+    }
+  }
   if (kind == "pyramid4") {
     *assembly = WheelAssembly::Pyramid4(
         wheels, s->Degrees("pyramid_elevation_deg", Range::Open(0, 90), 35.26438968275465));

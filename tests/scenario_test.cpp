@@ -784,3 +784,35 @@ TEST(ScenarioTest, TargetErrorsNameThePath) {
 
 }  // namespace
 }  // namespace acsroute
+
+namespace acsroute {
+namespace {
+
+TEST(ScenarioTest, CustomWheelAxesAreNormalisedAndValidated) {
+  json doc = ValidDoc();
+  doc["simulation"] = {{"wheels", "custom"},
+                       {"wheel_axes_B", {{2, 0, 0}, {0, 3, 0}, {0, 0, 1}, {1, 1, 1}}}};
+  const Scenario s = Parse(doc);
+  ASSERT_EQ(s.wheel_assembly.size(), 4);
+  EXPECT_NEAR((s.wheel_assembly.axes_B.col(0) - Eigen::Vector3d::UnitX()).norm(), 0.0, 1e-16);
+  EXPECT_NEAR((s.wheel_assembly.axes_B.col(3) - Eigen::Vector3d(1, 1, 1) / std::sqrt(3.0)).norm(),
+              0.0, 1e-16);
+  EXPECT_EQ(s.wheel_assembly.max_torque[3], 1e-3);
+  // Coplanar axes cannot produce torque out of their plane.
+  doc["simulation"]["wheel_axes_B"] = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "simulation.wheel_axes_B");
+  EXPECT_NE(c.what.find("the axes do not span R^3"), std::string::npos) << c.what;
+  doc["simulation"]["wheel_axes_B"] = {{1, 0, 0}, {0, 0, 0}, {0, 0, 1}};
+  EXPECT_EQ(
+      ErrorOf(doc).what,
+      "paper.json: simulation.wheel_axes_B[1]: expected a non-zero direction, found [0, 0, 0]");
+  doc["simulation"] = {{"wheel_axes_B", {{1, 0, 0}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: simulation.wheel_axes_B: applies only with \"wheels\": \"custom\"");
+  doc["simulation"] = {{"wheels", "custom"}};
+  EXPECT_EQ(ErrorOf(doc).path, "simulation");  // wheel_axes_B required
+}
+
+}  // namespace
+}  // namespace acsroute

@@ -43,6 +43,9 @@ struct WheelAssembly {
   /// j = 0..3, with elevation b = `elevation` [rad] (35.26 deg = atan(1/sqrt(2)) gives
   /// A A^T = 4/3 I, equal capability on all axes), each with the spacecraft's per-wheel limits.
   /// The null space of A is spanned by (1, -1, 1, -1).
+  /// Wheels along arbitrary unit spin axes (columns of axes_B, 1..kMaxWheels), each with the
+  /// spacecraft's per-wheel limits. Call Validate() before use.
+  static WheelAssembly Custom(const Wheels& w, const WheelAxes& axes_B);
   static WheelAssembly Pyramid4(const Wheels& w, double elevation);
   /// Throws std::invalid_argument (naming the wheel and value) unless 1..kMaxWheels unit columns
   /// (to 1e-9) spanning R^3 (smallest eigenvalue of A A^T > 1e-6), limit vectors of that size
