@@ -6,6 +6,9 @@ packages=(
   g++ make cmake pkg-config clang-format
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # Report tests: headless rendering of the HTML report (large, ~100 MB with its libraries) and
+  # an independent XML parser (xmllint). The tests skip with a message when these are absent.
+  chromium libxml2-utils
 )
 missing=()
 for p in "${packages[@]}"; do
