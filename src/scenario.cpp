@@ -817,6 +817,38 @@ Targets ParseTargets(const std::optional<Section>& s, const Camera& cam) {
   return t;
 }
 
+// Section "tuning": options of the gain design (docs/tuning.md); defaults in TuningOptions.
+TuningOptions ParseTuning(const std::optional<Section>& s) {
+  TuningOptions o;
+  if (!s) return o;
+  s->AllowOnly({"safety_factor", "bandwidth_fraction", "zeta_min", "zeta_max", "k_a_min_Nm",
+                "k_a_max_Nm", "k_omega_min_Nms", "k_omega_max_Nms", "agreement_tol",
+                "sensitivity_interval_s", "solver"});
+  o.safety_factor = s->Number("safety_factor", Range::Closed(1, 100), o.safety_factor);
+  o.bandwidth_fraction = s->Number("bandwidth_fraction", Range::Closed(1e-4, 0.5),
+                                   o.bandwidth_fraction);
+  o.zeta_min = s->Number("zeta_min", Range::Closed(0.05, 20), o.zeta_min);
+  o.zeta_max = s->Number("zeta_max", Range::Closed(0.05, 20), o.zeta_max);
+  if (o.zeta_max < o.zeta_min)
+    throw s->Error("zeta_max", fmt::format("a value >= zeta_min = {}", o.zeta_min),
+                   Num(o.zeta_max));
+  o.k_a_min = s->Number("k_a_min_Nm", Range::Above(0), o.k_a_min);
+  o.k_a_max = s->Number("k_a_max_Nm", Range::Above(0), o.k_a_max);
+  if (o.k_a_max <= o.k_a_min)
+    throw s->Error("k_a_max_Nm", fmt::format("a value > k_a_min_Nm = {}", o.k_a_min),
+                   Num(o.k_a_max));
+  o.k_omega_min = s->Number("k_omega_min_Nms", Range::Above(0), o.k_omega_min);
+  o.k_omega_max = s->Number("k_omega_max_Nms", Range::Above(0), o.k_omega_max);
+  if (o.k_omega_max <= o.k_omega_min)
+    throw s->Error("k_omega_max_Nms", fmt::format("a value > k_omega_min_Nms = {}", o.k_omega_min),
+                   Num(o.k_omega_max));
+  o.agreement_tol = s->Number("agreement_tol", Range::Closed(1e-9, 1), o.agreement_tol);
+  o.sensitivity_interval =
+      s->Number("sensitivity_interval_s", Range::Closed(1e-3, 600), o.sensitivity_interval);
+  o.solver = s->Choice("solver", {"both", "nlopt", "ipopt"}, std::string("both"));
+  return o;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -895,7 +927,7 @@ Scenario ParseScenario(const json& doc, const std::string& file,
                        const std::filesystem::path& base_dir) {
   const Section top(doc, "", file);
   top.AllowOnly({"name", "description", "earth", "orbit", "satellite", "route", "imaging", "limits",
-                 "disturbances", "targets", "control", "simulation"});
+                 "disturbances", "targets", "control", "tuning", "simulation"});
   Scenario sc;
   sc.source = file;
   sc.name = top.String("name", std::filesystem::path(file).stem().string());
@@ -909,6 +941,7 @@ Scenario ParseScenario(const json& doc, const std::string& file,
   sc.disturbances = ParseDisturbances(top.OptionalChild("disturbances"), sc.spacecraft.J_B);
   sc.targets = ParseTargets(top.OptionalChild("targets"), sc.spacecraft.camera);
   sc.control = ParseControl(top.OptionalChild("control"), &sc.control_gains_given);
+  sc.tuning = ParseTuning(top.OptionalChild("tuning"));
   sc.simulation =
       ParseSimulation(top.OptionalChild("simulation"), sc.spacecraft.wheels, &sc.wheel_assembly);
   return sc;

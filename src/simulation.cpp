@@ -252,6 +252,14 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
     const Eigen::Matrix3d A = R_BC * F * R_BC.transpose();
     const Eigen::Vector3d w_rel = R_BC * row.w_RC_C;
     row.lyapunov = 0.5 * w_rel.dot(J_nom * w_rel) + ctl.k_a * (3.0 - A.trace());
+    // Body-axis errors, comparable with the per-axis bounds of sec. 3.3: the rotation vector
+    // of A = R_BD and w_rel = w_DB_B.
+    const Eigen::AngleAxisd aa(A);
+    const Eigen::Vector3d psi_B = aa.angle() * aa.axis();
+    sum.max_attitude_error_B = sum.max_attitude_error_B.cwiseMax(psi_B.cwiseAbs());
+    sum.max_rate_error_B = sum.max_rate_error_B.cwiseMax(w_rel.cwiseAbs());
+    sum.max_attitude_error_angle = std::max(sum.max_attitude_error_angle, std::abs(aa.angle()));
+    sum.max_rate_error_norm = std::max(sum.max_rate_error_norm, w_rel.norm());
     for (int i = 0; i < 3; ++i) {
       sum.max_attitude_error[i] = std::max(sum.max_attitude_error[i], std::abs(row.euler_231[i]));
       sum.max_rate_error[i] = std::max(sum.max_rate_error[i], std::abs(row.w_RC_C[i]));

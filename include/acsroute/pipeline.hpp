@@ -40,8 +40,12 @@ struct PipelineResult {
   ReferenceSummary reference_summary;
   FeasibilityResult check;
   std::optional<TuningResult> tuning;  ///< when gains were designed
-  ControllerOptions control;           ///< gains used for the confirmation
-  std::string gains_source;            ///< "scenario" or "tuned"
+  /// The analytic prediction at the gains used (tuned or the scenario's); absent without a
+  /// reference.
+  std::optional<Prediction> predicted;
+  std::optional<TuningProblem> problem;  ///< the design problem (envelope, sensitivities)
+  ControllerOptions control;             ///< gains used for the confirmation
+  std::string gains_source;              ///< "scenario" or "tuned"
   std::optional<SimulationSummary> simulation;
   std::vector<SimulationRow> rows;  ///< when keep_series
   std::vector<ConfirmationRow> confirmation;

@@ -15,6 +15,7 @@
 #include "acsroute/route.hpp"
 #include "acsroute/simulation.hpp"
 #include "acsroute/spacecraft.hpp"
+#include "acsroute/tuning.hpp"
 
 namespace acsroute {
 
@@ -56,6 +57,7 @@ struct Scenario {
   Targets targets;                   ///< section "targets" (pointing and blur requirements)
   ControllerOptions control;         ///< section "control"
   bool control_gains_given = false;  ///< k_a_Nm and k_omega_Nms were given
+  TuningOptions tuning;              ///< section "tuning" (gain design options)
   SimulationOptions simulation;      ///< section "simulation"
   WheelAssembly wheel_assembly;      ///< from satellite.wheels and simulation.wheels
 

@@ -67,11 +67,16 @@ struct SimulationRow {
 struct SimulationSummary {
   Eigen::Vector3d max_attitude_error = Eigen::Vector3d::Zero();  ///< [rad] per Euler angle
   Eigen::Vector3d max_rate_error = Eigen::Vector3d::Zero();      ///< [rad/s] per camera axis
-  double max_displacement = 0;                                   ///< [m]
-  double max_dV_along = 0;                                       ///< [m/s]
-  double max_dV_cross = 0;                                       ///< [m/s]
-  double saturated_fraction = 0;  ///< of the control updates, any wheel torque-saturated
-  double deadband_fraction = 0;   ///< of the control updates, any command zeroed
+  /// [rad] per body axis: max |component| of the rotation vector of A = R_BD (sec. 3.3 axes)
+  Eigen::Vector3d max_attitude_error_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max_rate_error_B = Eigen::Vector3d::Zero();  ///< [rad/s] max |w_DB_B,i|
+  double max_attitude_error_angle = 0;  ///< [rad] max rotation angle between D and B
+  double max_rate_error_norm = 0;       ///< [rad/s] max |w_DB_B|
+  double max_displacement = 0;          ///< [m]
+  double max_dV_along = 0;              ///< [m/s]
+  double max_dV_cross = 0;              ///< [m/s]
+  double saturated_fraction = 0;        ///< of the control updates, any wheel torque-saturated
+  double deadband_fraction = 0;         ///< of the control updates, any command zeroed
   double momentum_saturated_fraction = 0;
   WheelVector max_wheel_momentum;      ///< [N m s] per wheel, max |h|
   double max_lost_torque = 0;          ///< [N m] max |commanded - applied|

@@ -72,6 +72,10 @@ struct TuningOptions {
   double k_omega_min = 1e-7, k_omega_max = 1e2;  ///< [N m s] search box
   /// Agreement of the two solvers: |ln k_a - ln k_a'| and |ln k_w - ln k_w'| <= this.
   double agreement_tol = 1e-3;
+  /// [s] spacing of the sensitivity samples along the reference (every k-th reference sample);
+  /// the sensitivities change on the time scale of the geometry (minutes), so the maxima over a
+  /// 1 s grid are within ~1e-5 relative of the continuous ones.
+  double sensitivity_interval = 1.0;
   std::string solver = "both";  ///< "nlopt", "ipopt" or "both"
   void Validate() const;        ///< throws std::invalid_argument naming the field
 };
@@ -87,6 +91,8 @@ struct TuningProblem {
   /// [N m] max |feed-forward wheel torque| along the reference, per wheel axis (three-axis set)
   Eigen::Vector3d feedforward_torque = Eigen::Vector3d::Zero();
   double max_torque = 0.0;           ///< [N m] wheel limit
+  double focal_length = 0.0;         ///< [m] f
+  double image_velocity = 0.0;       ///< [m/s] V
   double control_rate = 0.0;         ///< [Hz]; 0 = continuous (no bandwidth constraint)
   double target_displacement = 0.0;  ///< [m] target / (1 + margin)
   double target_dV = 0.0;            ///< [m/s] target / (1 + margin)
@@ -126,6 +132,15 @@ std::vector<double> ConstraintValues(const TuningProblem& problem, const Predict
 /// "displacement", "dV_along", "dV_cross", "torque_x", "torque_y", "torque_z", "bandwidth",
 /// "zeta_min", "zeta_max".
 const std::vector<std::string>& ConstraintNames();
+
+/// A constraint value with its derivatives in the log gains, z = (ln k_a, ln k_omega); for the
+/// maxima over samples, the derivative of the maximising piece (exact where it is unique).
+struct ConstraintGradient {
+  double value = 0.0, d_ln_k_a = 0.0, d_ln_k_omega = 0.0;
+};
+/// The constraints of ConstraintValues with their analytic derivatives (what Ipopt uses).
+std::vector<ConstraintGradient> ConstraintGradients(const TuningProblem& problem, double k_a,
+                                                    double k_omega);
 
 /// One solver's answer.
 struct SolverResult {

@@ -44,3 +44,16 @@ void SetupSimulate(CLI::App& app, SimulateOptions& opt);
 int RunSimulate(const SimulateOptions& opt);
 
 }  // namespace acsroute::cli
+
+namespace acsroute::cli {
+
+struct TuneOptions {
+  std::string scenario;
+  bool json = false;
+  bool no_confirm = false;
+  std::string solver = "both";
+};
+void SetupTune(CLI::App& app, TuneOptions& opt);
+int RunTune(const TuneOptions& opt);
+
+}  // namespace acsroute::cli

@@ -28,6 +28,12 @@ int main(int argc, char** argv) {
                                     "closed-loop nonlinear simulation under law (7) "
                                     "with disturbances and actuator limits"),
                 sim);
+  TuneOptions tune;
+  SetupTune(
+      *app.add_subcommand("tune",
+                          "choose the PD gains of law (7) from the analytic bounds (NLopt and "
+                          "Ipopt) and confirm them by simulation"),
+      tune);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -38,6 +44,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("reference")) return RunReference(ref);
     if (app.got_subcommand("check")) return RunCheck(chk);
     if (app.got_subcommand("simulate")) return RunSimulate(sim);
+    if (app.got_subcommand("tune")) return RunTune(tune);
   } catch (const acsroute::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kBadInput;

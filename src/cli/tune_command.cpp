@@ -1,0 +1,34 @@
+#include <fmt/format.h>
+
+#include "acsroute/pipeline.hpp"
+#include "acsroute/pipeline_io.hpp"
+#include "acsroute/scenario.hpp"
+#include "commands.hpp"
+
+namespace acsroute::cli {
+
+void SetupTune(CLI::App& app, TuneOptions& opt) {
+  app.add_option("SCENARIO", opt.scenario, "scenario JSON file")->required();
+  app.add_flag("--json", opt.json, "print the result as JSON (stable keys, units in names)");
+  app.add_flag("--no-confirm", opt.no_confirm,
+               "skip the closed-loop simulation that confirms the predicted bounds");
+  app.add_option("--solver", opt.solver, "optimiser(s) to run")
+      ->check(CLI::IsMember({"nlopt", "ipopt", "both"}))
+      ->capture_default_str();
+}
+
+int RunTune(const TuneOptions& opt) {
+  const Scenario sc = LoadScenario(opt.scenario);
+  PipelineOptions po;
+  po.force_tune = true;  // tune designs gains even when the scenario has some
+  po.confirm = !opt.no_confirm;
+  po.solver = opt.solver;
+  const PipelineResult r = RunPipeline(sc, po);
+  if (opt.json)
+    fmt::print("{}\n", PipelineResultJson(sc, r, true).dump(2));
+  else
+    fmt::print("{}", TuneText(sc, r));
+  return r.verdict == "feasible" ? kOk : kInfeasible;
+}
+
+}  // namespace acsroute::cli
