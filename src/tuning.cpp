@@ -768,9 +768,7 @@ SolverResult SolveWithIpopt(const TuningProblem& pb) {
   k_w0 = std::clamp(k_w0, o.k_omega_min * 10, o.k_omega_max / 10);
 
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", std::getenv("ACSROUTE_DEBUG_IPOPT") ? 3 : 0);
-  if (std::getenv("ACSROUTE_DEBUG_IPOPT"))
-    app->Options()->SetStringValue("print_timing_statistics", "yes");
+  app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetNumericValue("tol", 1e-10);
@@ -799,9 +797,6 @@ SolverResult SolveWithIpopt(const TuningProblem& pb) {
     const std::size_t before = set.size();
     AddNearActive(pb, std::exp(x), std::exp(y), &set);
     // Converged on the full sample set when the solution's near-active samples were all there.
-    if (std::getenv("ACSROUTE_DEBUG_IPOPT"))
-      fmt::print(stderr, "round {} set {} status {} it {} t {:.4f}\n", round, set.size(),
-                 static_cast<int>(status), iterations, Seconds(t0));
     if (set.size() == before) break;
   }
   out.k_a = std::exp(x);

@@ -1,0 +1,93 @@
+// End-to-end tests of `acsroute tune`: exit codes, the JSON keys the issue names, bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+RunResult RunCli(const std::string& args) {
+  const std::filesystem::path err_file =
+      std::filesystem::temp_directory_path() / ("acsroute_tune_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(ACSROUTE_CLI_PATH) + " " + args + " 2>" + err_file.string();
+  RunResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+const std::string kSrc = ACSROUTE_SOURCE_DIR;
+
+TEST(TuneCommand, JsonHasTheDocumentedKeysAndBothSolvers) {
+  const RunResult r = RunCli("tune " + kSrc + "/scenarios/paper-l1000.json --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* k : {"k_a_Nm", "k_omega_Nms", "feasible", "binding_constraint", "solvers",
+                        "predicted", "simulated", "confirmation", "disturbance_envelope"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_EQ(j["binding_constraint"], "displacement");
+  ASSERT_EQ(j["solvers"].size(), 2u);
+  for (const auto& s : j["solvers"]) {
+    for (const char* k : {"solver", "k_a_Nm", "k_omega_Nms", "objective", "status", "iterations",
+                          "time_s", "success"})
+      EXPECT_TRUE(s.contains(k)) << k;
+    EXPECT_TRUE(s["success"].get<bool>()) << s["status"];
+  }
+  for (const char* part : {"predicted", "simulated"})
+    for (const char* k :
+         {"max_displacement_m", "max_image_velocity_error_along_m_s",
+          "max_image_velocity_error_cross_m_s", "max_attitude_error_rad", "max_rate_error_rad_s"}) {
+      ASSERT_TRUE(j[part].contains(k)) << part << "." << k;
+      EXPECT_TRUE(j[part][k].is_number()) << part << "." << k;
+    }
+  // Simulated within predicted on this scenario (tuning_test checks the physics; here the wiring).
+  EXPECT_LE(j["simulated"]["max_displacement_m"].get<double>(),
+            j["predicted"]["max_displacement_m"].get<double>());
+}
+
+TEST(TuneCommand, NoConfirmSkipsTheSimulationAndOneSolverRunsAlone) {
+  const RunResult r =
+      RunCli("tune " + kSrc + "/scenarios/paper-l1000.json --json --no-confirm --solver ipopt");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["simulated"].is_null());
+  ASSERT_EQ(j["solvers"].size(), 1u);
+  EXPECT_EQ(j["solvers"][0]["solver"], "ipopt");
+}
+
+TEST(TuneCommand, TorqueInfeasibleRouteExitsOneWithAVerdict) {
+  const RunResult r = RunCli("tune " + kSrc + "/scenarios/paper-l3000.json --no-confirm");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.out.find("no gains can meet the torque budget"), std::string::npos) << r.out;
+}
+
+TEST(TuneCommand, BadSolverNameAndMissingFileExitTwo) {
+  RunResult r = RunCli("tune " + kSrc + "/scenarios/paper-l1000.json --solver cplex");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("cplex"), std::string::npos) << r.err;
+  r = RunCli("tune /nonexistent/scenario.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/scenario.json"), std::string::npos) << r.err;
+}
+
+}  // namespace
