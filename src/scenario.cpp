@@ -825,8 +825,8 @@ TuningOptions ParseTuning(const std::optional<Section>& s) {
                 "k_a_max_Nm", "k_omega_min_Nms", "k_omega_max_Nms", "agreement_tol",
                 "sensitivity_interval_s", "solver"});
   o.safety_factor = s->Number("safety_factor", Range::Closed(1, 100), o.safety_factor);
-  o.bandwidth_fraction = s->Number("bandwidth_fraction", Range::Closed(1e-4, 0.5),
-                                   o.bandwidth_fraction);
+  o.bandwidth_fraction =
+      s->Number("bandwidth_fraction", Range::Closed(1e-4, 0.5), o.bandwidth_fraction);
   o.zeta_min = s->Number("zeta_min", Range::Closed(0.05, 20), o.zeta_min);
   o.zeta_max = s->Number("zeta_max", Range::Closed(0.05, 20), o.zeta_max);
   if (o.zeta_max < o.zeta_min)

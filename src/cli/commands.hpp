@@ -57,3 +57,14 @@ void SetupTune(CLI::App& app, TuneOptions& opt);
 int RunTune(const TuneOptions& opt);
 
 }  // namespace acsroute::cli
+
+namespace acsroute::cli {
+
+struct GainsOptions {
+  std::string sweep, csv, md, json;
+  int threads = 0;
+};
+void SetupGains(CLI::App& app, GainsOptions& opt);
+int RunGains(const GainsOptions& opt);
+
+}  // namespace acsroute::cli

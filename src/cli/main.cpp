@@ -34,6 +34,11 @@ int main(int argc, char** argv) {
                           "choose the PD gains of law (7) from the analytic bounds (NLopt and "
                           "Ipopt) and confirm them by simulation"),
       tune);
+  GainsOptions gains;
+  SetupGains(*app.add_subcommand("gains",
+                                 "gain table over a sweep of targets, disturbances and designs "
+                                 "(one tuned and confirmed design per cell)"),
+             gains);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,6 +50,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("check")) return RunCheck(chk);
     if (app.got_subcommand("simulate")) return RunSimulate(sim);
     if (app.got_subcommand("tune")) return RunTune(tune);
+    if (app.got_subcommand("gains")) return RunGains(gains);
   } catch (const acsroute::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kBadInput;

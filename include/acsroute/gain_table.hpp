@@ -1,0 +1,66 @@
+#pragma once
+/// @file gain_table.hpp
+/// Gain tables for the ACS team (`acsroute gains`): the pipeline with gain design over a grid of
+/// scenario variants named by a sweep file (docs/gains.md), one row per cell. Layer: io.
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace acsroute {
+
+/// One axis of the sweep: a name and its values, each a label and the JSON merge patch (RFC 7386)
+/// it applies to the base scenario.
+struct SweepAxis {
+  std::string name;
+  std::vector<std::string> labels;
+  std::vector<nlohmann::json> patches;
+};
+
+struct Sweep {
+  std::string file;                ///< the sweep file, for messages
+  nlohmann::json base;             ///< the base scenario document
+  std::filesystem::path base_dir;  ///< resolves relative route files of the base
+  std::vector<SweepAxis> axes;     ///< in the order of the file's "axes" keys (sorted by name)
+  bool confirm = true;             ///< run the closed-loop confirmation per cell
+  std::size_t cells() const;       ///< product of the axis sizes
+};
+
+/// Reads a sweep file. Keys: "base" (scenario file, relative to the sweep file), "confirm"
+/// (default true), "axes": an object whose members are either shorthand axes with an array of
+/// numbers — "max_displacement_m", "max_image_velocity_error_m_s", "safety_factor",
+/// "altitude_m", "max_torque_Nm", "control_rate_Hz" — or generic axes: an object mapping a
+/// label to a merge patch. Throws InputError (file, JSON path, expected, found).
+Sweep LoadSweep(const std::filesystem::path& path);
+
+/// One row of the table. Numbers are NaN where not applicable (error rows, no confirmation).
+struct GainRow {
+  std::size_t index = 0;
+  std::vector<std::string> labels;  ///< per axis
+  bool ok = false;                  ///< the cell ran (false: `error` says why)
+  std::string error;
+  std::string verdict;  ///< pipeline verdict
+  double k_a = NAN, k_omega = NAN;
+  double w_n_min = NAN, w_n_max = NAN, zeta_min = NAN, zeta_max = NAN;
+  double pred_displacement = NAN, pred_dV_along = NAN, pred_dV_cross = NAN;
+  double margin_displacement = NAN, margin_dV = NAN;  ///< target/predicted - 1
+  std::string binding;
+  bool solvers_agree = false;
+  double sim_displacement = NAN, sim_dV_along = NAN, sim_dV_cross = NAN;
+  bool sim_within_bounds = false;  ///< every simulated maximum <= its bound
+};
+
+/// Runs every cell (in parallel with OpenMP when built with it; rows are in cell order and do
+/// not depend on the thread count). `on_done` is called after each cell (for progress).
+std::vector<GainRow> RunGainTable(const Sweep& sweep, int threads = 0,
+                                  const std::function<void()>& on_done = {});
+
+/// CSV (header of stable keys with units, one line per row), Markdown table and JSON array.
+std::string GainTableCsv(const Sweep& sweep, const std::vector<GainRow>& rows);
+std::string GainTableMarkdown(const Sweep& sweep, const std::vector<GainRow>& rows);
+nlohmann::json GainTableJson(const Sweep& sweep, const std::vector<GainRow>& rows);
+
+}  // namespace acsroute
