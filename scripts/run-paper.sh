@@ -16,4 +16,7 @@ mkdir -p reports
 ./build/acsroute reference scenarios/paper-l1000.json --csv reports/paper-l1000-reference.csv \
   | tee reports/paper-l1000-reference.txt
 ./build/acsroute reference scenarios/paper-l1000.json --json > reports/paper-l1000-reference.json
-echo "wrote reports/paper-l1000-{check,simulation,reference}.{txt,json} (+ CSV time series)"
+# Gain design (NLopt and Ipopt) with its closed-loop confirmation.
+./build/acsroute tune scenarios/paper-l1000.json | tee reports/paper-l1000-tune.txt
+./build/acsroute tune scenarios/paper-l1000.json --json > reports/paper-l1000-tune.json
+echo "wrote reports/paper-l1000-{check,simulation,reference,tune}.{txt,json} (+ CSV time series)"
