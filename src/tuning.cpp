@@ -549,7 +549,8 @@ SolverResult SolveWithNlopt(const TuningProblem& pb) {
 // constraint per (sample, vertex) for the displacement, per (sample, direction) for the blur,
 // the three torque budgets, and the bandwidth and damping range in their exact linear log form.
 // Only the samples that can be active are passed (exchange method: after each solve, every
-// sample is checked and violators are added), so the NLP stays small.
+// sample is checked, and the near-active ones are added if any is violated), so the NLP stays
+// small.
 namespace {
 
 using Ipopt::Index;
@@ -719,9 +720,8 @@ const char* IpoptStatusText(Ipopt::SolverReturn s) {
 
 // Adds the samples that can be active at (k_a, k_w): for each family (displacement per vertex,
 // blur per direction), the local maxima in time whose value is within 10% of the family
-// maximum. The exchange loop in SolveWithIpopt re-runs this at each solution until the set no
-// longer grows; the sample attaining each maximum is then in the set, so the solution meets the
-// constraint at every sample.
+// maximum. The exchange loop in SolveWithIpopt calls it again whenever a solution violates the
+// constraint of a sample outside the set.
 void AddNearActive(const TuningProblem& pb, double k_a, double k_w, std::vector<SampleRef>* set) {
   const AxisState s = Axes(pb, k_a, k_w);
   const int n = static_cast<int>(pb.sensitivities.size());
@@ -794,10 +794,14 @@ SolverResult SolveWithIpopt(const TuningProblem& pb) {
     status = nlp->status;
     x = nlp->x_opt;
     y = nlp->y_opt;
+    // Exchange-method termination: the solution of the subset problem is optimal for the full
+    // one when it meets the constraints of every sample (a relaxation's optimum that is feasible
+    // for the original). Otherwise add the samples near-active there and solve again.
+    const std::vector<double> all = ConstraintValues(pb, Predict(pb, std::exp(x), std::exp(y)));
+    if (std::max({all[0], all[1], all[2]}) <= 1e-10) break;
     const std::size_t before = set.size();
     AddNearActive(pb, std::exp(x), std::exp(y), &set);
-    // Converged on the full sample set when the solution's near-active samples were all there.
-    if (set.size() == before) break;
+    if (set.size() == before) break;  // nothing new to add: the violation is the NLP's own
   }
   out.k_a = std::exp(x);
   out.k_omega = std::exp(y);
