@@ -20,6 +20,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PkgConfig REQUIRED)
+# Parallel batch runs and gain tables (docs/batch.md): GCC's libgomp, part of the toolchain.
+find_package(OpenMP REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 set(ACSROUTE_WARNINGS -Wall -Wextra -Wpedantic)
@@ -40,6 +42,10 @@ target_compile_options(acsroute_core PRIVATE ${ACSROUTE_WARNINGS})
 # Ipopt's headers trigger -Wpedantic/-Wunused warnings of their own: include them as system headers.
 target_link_libraries(acsroute_core PUBLIC Eigen3::Eigen NLopt::nlopt nlohmann_json::nlohmann_json
                                            fmt::fmt PkgConfig::IPOPT)
+# OpenMP for the candidate loops only: Eigen's own OpenMP parallelism stays off (fixed-size maths,
+# and results must not depend on the thread count).
+target_link_libraries(acsroute_core PRIVATE OpenMP::OpenMP_CXX)
+target_compile_definitions(acsroute_core PRIVATE EIGEN_DONT_PARALLELIZE)
 target_compile_definitions(acsroute_core PUBLIC ACSROUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 file(GLOB ACSROUTE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)

@@ -56,6 +56,19 @@ struct TuneOptions {
 void SetupTune(CLI::App& app, TuneOptions& opt);
 int RunTune(const TuneOptions& opt);
 
+struct BatchOptions {
+  std::string routes;
+  std::string base;
+  std::string out = "batch-out";
+  int threads = 0;
+  std::string shard = "0/1";
+  bool resume = false;
+  bool reports = false;
+  bool check_only = false;
+};
+void SetupBatch(CLI::App& app, BatchOptions& opt);
+int RunBatch(const BatchOptions& opt);
+
 }  // namespace acsroute::cli
 
 namespace acsroute::cli {

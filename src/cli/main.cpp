@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
                                  "gain table over a sweep of targets, disturbances and designs "
                                  "(one tuned and confirmed design per cell)"),
              gains);
+  BatchOptions batch;
+  SetupBatch(*app.add_subcommand("batch", "check, tune and confirm a set of candidate routes"),
+             batch);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,6 +54,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("simulate")) return RunSimulate(sim);
     if (app.got_subcommand("tune")) return RunTune(tune);
     if (app.got_subcommand("gains")) return RunGains(gains);
+    if (app.got_subcommand("batch")) return RunBatch(batch);
   } catch (const acsroute::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kBadInput;

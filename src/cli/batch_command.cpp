@@ -1,0 +1,52 @@
+#include <fmt/format.h>
+
+#include <optional>
+
+#include "acsroute/batch.hpp"
+#include "acsroute/progress.hpp"
+#include "commands.hpp"
+
+namespace acsroute::cli {
+
+void SetupBatch(CLI::App& app, BatchOptions& opt) {
+  app.add_option("ROUTES", opt.routes,
+                 "route set: JSON array, JSON Lines or GeoJSON FeatureCollection (docs/batch.md)")
+      ->required();
+  app.add_option("--base", opt.base, "base scenario the entries override (RFC 7386 merge patch)");
+  app.add_option("--out", opt.out, "output directory (results.jsonl, summary.csv, reports)")
+      ->capture_default_str();
+  app.add_option("--threads", opt.threads, "worker threads (0: one per core)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--shard", opt.shard, "take candidates with index % N == I (0 <= I < N)")
+      ->capture_default_str();
+  app.add_flag("--resume", opt.resume, "continue DIR/results.jsonl, skipping the ids there");
+  app.add_flag("--reports", opt.reports, "also write a report per candidate");
+  app.add_flag("--check-only", opt.check_only,
+               "feasibility screen only (no gain design, no simulation)");
+}
+
+int RunBatch(const BatchOptions& opt) {
+  acsroute::BatchOptions bo;
+  bo.out_dir = opt.out;
+  bo.threads = opt.threads;
+  bo.shard = ParseShard(opt.shard);
+  bo.resume = opt.resume;
+  bo.progress = ProgressBar::StderrIsTerminal();
+  const std::optional<std::filesystem::path> base =
+      opt.base.empty() ? std::nullopt : std::optional<std::filesystem::path>(opt.base);
+  const RouteSet set = ReadRouteSet(opt.routes, base);
+  const std::filesystem::path base_dir = std::filesystem::path(opt.routes).parent_path();
+  const BatchOutcome r = acsroute::RunBatch(set, base_dir, CheckOnlyEvaluator(), bo);
+  fmt::print(
+      "batch: {} candidates ({} computed, {} resumed): {} feasible, {} infeasible, {} "
+      "geometry, {} errors\n",
+      r.rows.size(), r.computed, r.resumed, r.feasible, r.infeasible, r.geometry, r.errors);
+  fmt::print("wrote {}, {}\n", (bo.out_dir / "results.jsonl").string(),
+             (bo.out_dir / "summary.csv").string());
+  if (r.errors > 0) return kBadInput;
+  if (r.infeasible + r.geometry > 0) return kInfeasible;
+  return kOk;
+}
+
+}  // namespace acsroute::cli
