@@ -15,6 +15,7 @@
 #include "acsroute/feasibility_io.hpp"
 #include "acsroute/geojson.hpp"
 #include "acsroute/input_error.hpp"
+#include "acsroute/pipeline_io.hpp"
 #include "acsroute/progress.hpp"
 #include "json_number.hpp"
 
@@ -116,7 +117,8 @@ RouteSet ParseJsonLines(const std::string& text, const std::string& file, const 
       c.index = index;
       c.id = fmt::format("#{}", index);
       c.location = fmt::format("{} (id {})", where.full, c.id);
-      c.error = OneLineJsonError(e.what());
+      // The message starts with where.full; name the candidate as every other message does.
+      c.error = c.location + OneLineJsonError(e.what()).substr(where.full.size());
       set.candidates.push_back(std::move(c));
       wheres.push_back(where);
       continue;
@@ -382,6 +384,35 @@ CandidateEvaluator CheckOnlyEvaluator() {
     row.reasons = r.reasons;
     FillMargins(row, r.checks);
     row.detail = FeasibilityJson(sc, r);
+    return row;
+  };
+}
+
+CandidateEvaluator PipelineEvaluator(const PipelineOptions& options) {
+  return [options](const Scenario& sc) {
+    const PipelineResult r = RunPipeline(sc, options);
+    BatchRow row;
+    row.verdict = r.verdict;
+    row.reasons = r.reasons;
+    FillMargins(row, r.check.checks);
+    // Gains only where they were used: a geometry failure stops before design and confirmation.
+    if (r.gains_source != "none" && (r.tuning || r.simulation)) {
+      row.gains_source = r.gains_source;
+      row.k_a = r.control.k_a;
+      row.k_omega = r.control.k_omega;
+    }
+    if (r.predicted) {
+      row.predicted_max_displacement = r.predicted->max_displacement;
+      row.predicted_max_dV_along = r.predicted->max_dV_along;
+      row.predicted_max_dV_cross = r.predicted->max_dV_cross;
+    }
+    if (r.simulation) {
+      row.max_displacement = r.simulation->max_displacement;
+      row.max_dV_along = r.simulation->max_dV_along;
+      row.max_dV_cross = r.simulation->max_dV_cross;
+      row.saturated_fraction = r.simulation->saturated_fraction;
+    }
+    row.detail = PipelineResultJson(sc, r, /*timing=*/false);
     return row;
   };
 }

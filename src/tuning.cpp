@@ -13,6 +13,7 @@
 #include <coin/IpTNLP.hpp>
 #include <cstdlib>
 #include <limits>
+#include <mutex>
 #include <nlopt.hpp>
 #include <stdexcept>
 
@@ -767,6 +768,12 @@ SolverResult SolveWithIpopt(const TuningProblem& pb) {
   double k_w0 = 2.0 * 0.7 * std::sqrt(2.0 * k_a0 * pb.J_axis.maxCoeff());
   k_w0 = std::clamp(k_w0, o.k_omega_min * 10, o.k_omega_max / 10);
 
+  // One Ipopt solve at a time in the process: its linear solver MUMPS (Debian's sequential
+  // build, fake-MPI global state) is not thread-safe, and batch/gains evaluate candidates on
+  // several threads (coin-or/Ipopt#733; Ipopt >= 3.14 takes this lock itself). A solve takes
+  // milliseconds, so the lock costs little.
+  static std::mutex ipopt_mutex;
+  const std::lock_guard<std::mutex> ipopt_lock(ipopt_mutex);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");

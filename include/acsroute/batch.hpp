@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "acsroute/pipeline.hpp"
 #include "acsroute/scenario.hpp"
 
 namespace acsroute {
@@ -112,6 +113,12 @@ using CandidateEvaluator = std::function<BatchRow(const Scenario&)>;
 /// Screen only (CheckFeasibility with its default options): verdict from the hard checks and
 /// the geometry, detail = FeasibilityJson. No gains, no simulation.
 CandidateEvaluator CheckOnlyEvaluator();
+
+/// The whole pipeline (RunPipeline: check -> gain design -> closed-loop confirmation) with
+/// `options`; verdict and reasons are the pipeline's, detail = PipelineResultJson without
+/// timings. A failure the pipeline reports (unreachable targets, a failed simulation) is a
+/// verdict with reasons, not an error row.
+CandidateEvaluator PipelineEvaluator(const PipelineOptions& options);
 
 /// Parses and evaluates one candidate; never throws: an entry error, an InputError of the
 /// scenario ("ROUTES:line 7 (id a): satellite.wheels.max_torque_Nm: expected ...") or any

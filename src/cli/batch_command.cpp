@@ -24,6 +24,9 @@ void SetupBatch(CLI::App& app, BatchOptions& opt) {
   app.add_flag("--reports", opt.reports, "also write a report per candidate");
   app.add_flag("--check-only", opt.check_only,
                "feasibility screen only (no gain design, no simulation)");
+  app.add_flag("--scenario-gains", opt.scenario_gains,
+               "use the scenario's control gains where given instead of designing them");
+  app.add_flag("--no-confirm", opt.no_confirm, "skip the closed-loop confirmation");
 }
 
 int RunBatch(const BatchOptions& opt) {
@@ -37,7 +40,11 @@ int RunBatch(const BatchOptions& opt) {
       opt.base.empty() ? std::nullopt : std::optional<std::filesystem::path>(opt.base);
   const RouteSet set = ReadRouteSet(opt.routes, base);
   const std::filesystem::path base_dir = std::filesystem::path(opt.routes).parent_path();
-  const BatchOutcome r = acsroute::RunBatch(set, base_dir, CheckOnlyEvaluator(), bo);
+  PipelineOptions po;
+  po.force_tune = !opt.scenario_gains;
+  po.confirm = !opt.no_confirm;
+  const CandidateEvaluator evaluate = opt.check_only ? CheckOnlyEvaluator() : PipelineEvaluator(po);
+  const BatchOutcome r = acsroute::RunBatch(set, base_dir, evaluate, bo);
   fmt::print(
       "batch: {} candidates ({} computed, {} resumed): {} feasible, {} infeasible, {} "
       "geometry, {} errors\n",

@@ -65,6 +65,8 @@ struct BatchOptions {
   bool resume = false;
   bool reports = false;
   bool check_only = false;
+  bool scenario_gains = false;
+  bool no_confirm = false;
 };
 void SetupBatch(CLI::App& app, BatchOptions& opt);
 int RunBatch(const BatchOptions& opt);
