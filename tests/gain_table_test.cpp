@@ -130,3 +130,15 @@ TEST(GainTable, CsvHeaderHasStableKeysWithUnits) {
 
 }  // namespace
 }  // namespace acsroute
+
+namespace acsroute {
+namespace {
+
+TEST(GainTable, ShippedExampleSweepLoads) {
+  const Sweep sw = LoadSweep(kSrc + "/scenarios/gains-example.json");
+  EXPECT_EQ(sw.cells(), 108u);
+  EXPECT_TRUE(sw.confirm);
+}
+
+}  // namespace
+}  // namespace acsroute

@@ -124,6 +124,9 @@ TEST(ScenarioTest, ShippedExampleScenariosLoad) {
   int n = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".json") continue;
+    // Sweep files of `acsroute gains` (a "base" scenario and "axes") live beside the scenarios;
+    // their own loader is tested in gain_table_test.cpp.
+    if (ReadJsonFile(entry.path()).contains("axes")) continue;
     EXPECT_NO_THROW(LoadScenario(entry.path())) << entry.path();
     ++n;
   }

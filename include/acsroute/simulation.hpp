@@ -34,7 +34,10 @@ enum class Integrator { kRk4, kDormandPrince };
 
 struct SimulationOptions {
   Integrator integrator = Integrator::kRk4;
-  double step = 0.02;            ///< [s] RK4 step (divides the control period)
+  /// [s] RK4 step (divides the control period). 0.05 s reproduces 0.005 s and Dormand-Prince at
+  /// 1e-11 to 1e-10 relative on the paper scenario (docs/simulation.md); RunPipeline shortens it
+  /// for stiff designs (fastest closed-loop pole x step <= 0.2).
+  double step = 0.05;
   double rel_tol = 1e-10;        ///< Dormand-Prince relative tolerance (abs = rel_tol * 1e-2)
   double output_interval = 0.1;  ///< [s] spacing of the outputs (summary maxima and CSV rows)
   /// Initial attitude error, Euler angles 2-3-1 of F = R_CR (alpha1, alpha2, alpha3) [rad], and
