@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include "acsroute/gain_table.hpp"
+#include "acsroute/progress.hpp"
 #include "acsroute/report.hpp"
 #include "commands.hpp"
 
@@ -17,7 +18,12 @@ void SetupGains(CLI::App& app, GainsOptions& opt) {
 
 int RunGains(const GainsOptions& opt) {
   const Sweep sw = LoadSweep(opt.sweep);
-  const std::vector<GainRow> rows = RunGainTable(sw, opt.threads);
+  std::vector<GainRow> rows;
+  {
+    // done/total, rate, ETA on stderr when it is a terminal; quiet in logs and pipes.
+    ProgressBar bar("gains", sw.cells(), ProgressBar::StderrIsTerminal());
+    rows = RunGainTable(sw, opt.threads, [&] { bar.Advance(); });
+  }
   if (!opt.csv.empty()) WriteFileAtomic(opt.csv, GainTableCsv(sw, rows));
   if (!opt.md.empty()) WriteFileAtomic(opt.md, GainTableMarkdown(sw, rows));
   if (!opt.json.empty()) WriteFileAtomic(opt.json, GainTableJson(sw, rows).dump(2) + "\n");
