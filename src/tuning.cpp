@@ -860,7 +860,11 @@ TuningResult TuneGains(const TuningProblem& pb) {
         (ff_axis < 0 || pb.feedforward_torque[i] > pb.feedforward_torque[ff_axis]))
       ff_axis = i;
   if (ff_axis >= 0) {
-    const NloptRun both = RunNlopt(pb, 3, true);
+    // Gains for the confirmation run: the softest that would meet the targets were the wheels
+    // strong enough (the nominal design), else those minimising the bounds; never the stiffest
+    // loop, which would only saturate the wheels harder.
+    NloptRun both = RunNlopt(pb, 0, true);
+    if (both.violation > 1e-8) both = RunNlopt(pb, 3, true);
     res.feasible = false;
     res.solvers_agree = true;
     res.agreement = "solvers not run: no gains can meet the torque budget";
@@ -871,7 +875,7 @@ TuningResult TuneGains(const TuningProblem& pb) {
     res.verdict = fmt::format(
         "no gains can meet the torque budget: the feed-forward along the reference alone needs "
         "{:.4g} N m about body axis {} against {:.4g} N m available (route infeasible for "
-        "torque); gains shown minimise the bounds within bandwidth and damping",
+        "torque); the gains shown are the softest that would meet the targets with enough torque",
         pb.feedforward_torque[ff_axis], "xyz"[ff_axis], pb.max_torque);
     return res;
   }
