@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "acsroute/feasibility_report.hpp"
 #include "acsroute/report.hpp"
 
 namespace {
@@ -19,7 +20,7 @@ Plot TimePlot(const std::string& id, int series, int n) {
   p.x_label = "time t [s]";
   p.y_label = "torque [N m]";
   for (int k = 0; k < series; ++k) {
-    PlotSeries s{"wheel " + std::to_string(k + 1), {}, {}, k % 2 == 1};
+    PlotSeries s{"wheel " + std::to_string(k + 1), {}, {}, k % 2 == 1, ""};
     for (int i = 0; i < n; ++i) {
       s.x.push_back(0.1 * i);
       s.y.push_back(4e-4 * std::sin(0.01 * i + k) + 1e-5 * std::sin(3.1 * i));
@@ -58,7 +59,8 @@ void BM_RenderHtmlReport(benchmark::State& state) {
   }
   checks.blocks.push_back(t);
   acsroute::ReportSection plots{"plots", "Plots", {}};
-  for (int k = 0; k < 8; ++k) plots.blocks.push_back(TimePlot("p" + std::to_string(k), 3, 3000));
+  for (int k = 0; k < 8; ++k)
+    plots.blocks.emplace_back(std::in_place_type<Plot>, TimePlot("p" + std::to_string(k), 3, 3000));
   d.sections = {checks, plots};
   std::size_t bytes = 0;
   for (auto _ : state) {
@@ -69,5 +71,34 @@ void BM_RenderHtmlReport(benchmark::State& state) {
   state.counters["html_bytes"] = static_cast<double>(bytes);
 }
 BENCHMARK(BM_RenderHtmlReport)->Unit(benchmark::kMillisecond);
+
+// The real thing: the paper scenario's report (3001 reference samples, 3001 simulation rows,
+// 301 screen samples) assembled and rendered; the pipeline result is built once outside the loop.
+void BM_FeasibilityReportHtml(benchmark::State& state) {
+  const acsroute::Scenario sc =
+      acsroute::LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  const acsroute::ReferenceGenerator gen = sc.reference_generator();
+  acsroute::PipelineResult r;
+  r.reference = acsroute::SynthesizeReference(gen, sc.reference_options());
+  r.reference_summary = acsroute::Summarize(r.reference);
+  r.check = acsroute::CheckFeasibility(gen, sc.reference_options(), sc.spacecraft, sc.disturbances,
+                                       acsroute::FeasibilityOptions{});
+  r.control = sc.control;
+  r.gains_source = "scenario";
+  const acsroute::SimulationModel m{gen, r.reference, sc.spacecraft, sc.disturbances,
+                                    sc.wheel_assembly};
+  r.simulation =
+      acsroute::Simulate(m, sc.control, sc.simulation,
+                         [&](const acsroute::SimulationRow& row) { r.rows.push_back(row); });
+  r.verdict = r.check.feasible ? "feasible" : "infeasible";
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string html = acsroute::RenderHtml(acsroute::BuildFeasibilityReport(sc, r));
+    bytes = html.size();
+    benchmark::DoNotOptimize(html.data());
+  }
+  state.counters["html_bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_FeasibilityReportHtml)->Unit(benchmark::kMillisecond);
 
 }  // namespace

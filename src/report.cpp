@@ -122,12 +122,24 @@ double TickStep(const std::vector<double>& ticks) {
   return ticks.size() >= 2 ? ticks[1] - ticks[0] : 1.0;
 }
 
+// A series' colour: its own when it names one made of safe characters (it goes into an
+// attribute), else the palette's.
+std::string SeriesColour(const Plot& plot, std::size_t i) {
+  const std::string& c = plot.series[i].colour;
+  const bool safe = !c.empty() && std::all_of(c.begin(), c.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '#';
+  });
+  return safe ? c : kPalette[i % kPaletteSize];
+}
+
 struct LegendItem {
   std::string label, colour;
   bool dashed;
 };
 
 }  // namespace
+
+const char* PaletteColour(std::size_t i) { return kPalette[i % kPaletteSize]; }
 
 const char* StatusClass(ReportStatus status) {
   switch (status) {
@@ -251,7 +263,7 @@ std::vector<std::string> FormatTicks(const std::vector<double>& ticks, double st
     } else if (fixed) {
       out.push_back(fmt::format("{:.{}f}", t, std::max(0, -e_step)));
     } else {
-      out.push_back(CleanScientific(fmt::format("{:.{}e}", t, std::max(0, e_max - e_step)), false));
+      out.push_back(CleanScientific(fmt::format("{:.{}e}", t, std::max(0, e_max - e_step)), true));
     }
   }
   return out;
@@ -330,8 +342,14 @@ std::string RenderSvgImpl(const Plot& plot, bool standalone) {
         ++n_points;
       }
   }
+  // Limits far beyond the data (Plot::limit_zoom) are noted instead of fitted into the range.
+  const double data_peak = yr.Empty() ? 0.0 : std::max(std::abs(yr.lo), std::abs(yr.hi));
+  auto off_scale = [&](const PlotLimit& l) {
+    return plot.limit_zoom > 0 && !log_y && !l.vertical && data_peak > 0 &&
+           std::abs(l.value) > plot.limit_zoom * data_peak;
+  };
   for (const PlotLimit& l : plot.limits) {
-    if (!Finite(l.value)) continue;
+    if (!Finite(l.value) || off_scale(l)) continue;
     Range& r = l.vertical ? xr : yr;
     if (!l.vertical && log_y) {
       if (l.value > 0) r.Add(l.value);
@@ -345,7 +363,7 @@ std::string RenderSvgImpl(const Plot& plot, bool standalone) {
   std::vector<LegendItem> legend;
   for (std::size_t i = 0; i < plot.series.size(); ++i)
     if (!plot.series[i].name.empty())
-      legend.push_back({plot.series[i].name, kPalette[i % kPaletteSize], plot.series[i].dashed});
+      legend.push_back({plot.series[i].name, SeriesColour(plot, i), plot.series[i].dashed});
   const double legend_left = 16, legend_right = W - 16, legend_row_h = 16;
   struct Placed {
     double x, y;
@@ -406,6 +424,9 @@ std::string RenderSvgImpl(const Plot& plot, bool standalone) {
       const double step = TickStep(t);
       y0 = std::floor((yr.lo - pad) / step + 1e-9) * step;
       y1 = std::ceil((yr.hi + pad) / step - 1e-9) * step;
+      // Data of one sign (a displacement, a magnitude) keeps zero as the frame's edge.
+      if (yr.lo >= 0 && y0 < 0) y0 = 0;
+      if (yr.hi <= 0 && y1 > 0) y1 = 0;
     }
   }
   Widen(&xr);
@@ -518,7 +539,7 @@ std::string RenderSvgImpl(const Plot& plot, bool standalone) {
   // Series: one polyline per run of finite points, dots for runs of one point.
   for (std::size_t si = 0; si < plot.series.size(); ++si) {
     const PlotSeries& s = plot.series[si];
-    const char* colour = kPalette[si % kPaletteSize];
+    const std::string colour = SeriesColour(plot, si);
     std::vector<double> yy = s.y;
     if (log_y)
       for (double& v : yy)
@@ -558,8 +579,19 @@ std::string RenderSvgImpl(const Plot& plot, bool standalone) {
   }
 
   // Limits last, so they stay visible over the data.
+  int notes = 0;
   for (const PlotLimit& l : plot.limits) {
     if (!Finite(l.value)) continue;
+    if (off_scale(l)) {
+      const bool down = l.value < 0 && !l.symmetric;
+      o += fmt::format(
+          "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"{}\" stroke=\"#ffffff\" "
+          "stroke-width=\"3\" paint-order=\"stroke\">{} {} - off scale, {}x the largest "
+          "value</text>\n",
+          Coord(left + plot_w - 4), Coord(top + 13 + 14 * notes++), kLimitColour, down ? "▼" : "▲",
+          EscapeHtml(l.label), EscapeHtml(FormatNumber(std::abs(l.value) / data_peak, 2)));
+      continue;
+    }
     std::vector<double> values{l.value};
     if (l.symmetric && l.value != 0.0) values.push_back(-l.value);
     for (std::size_t k = 0; k < values.size(); ++k) {
@@ -652,7 +684,7 @@ footer { margin-top: 3em; color: var(--muted); font-size: 0.85em; border-top: 1p
 
 // Right-align cells that read as numbers (a leading digit, sign or decimal point).
 bool LooksNumeric(const std::string& s) {
-  if (s.empty()) return false;
+  if (s.empty() || s.find(',') != std::string::npos) return false;
   const unsigned char c = static_cast<unsigned char>(s[0]);
   return std::isdigit(c) || ((c == '-' || c == '+' || c == '.') && s.size() > 1 &&
                              (std::isdigit(static_cast<unsigned char>(s[1])) || s[1] == '.'));
@@ -676,15 +708,24 @@ void HtmlBlock(const ReportBlock& block, const std::string& plot_id, std::string
     *o += "<thead><tr>";
     for (const std::string& h : t->header) *o += fmt::format("<th>{}</th>", EscapeHtml(h));
     *o += "</tr></thead>\n<tbody>\n";
+    // A column is right-aligned when every cell in it reads as a number ("-" counts as empty),
+    // so that mixed columns (inputs: numbers next to sentences) stay left-aligned.
+    std::vector<bool> numeric(t->header.size(), true);
+    for (const auto& row : t->rows)
+      for (std::size_t c = 0; c < numeric.size(); ++c) {
+        const std::string cell = c < row.size() ? row[c] : std::string();
+        if (!cell.empty() && cell != "-" && !LooksNumeric(cell)) numeric[c] = false;
+      }
     for (std::size_t r = 0; r < t->rows.size(); ++r) {
       const ReportStatus st = r < t->row_status.size() ? t->row_status[r] : ReportStatus::kNone;
       if (st == ReportStatus::kNone)
         *o += "<tr>";
       else
         *o += fmt::format("<tr class=\"{}\">", StatusClass(st));
-      for (const std::string& c : t->rows[r])
-        *o += LooksNumeric(c) ? fmt::format("<td class=\"num\">{}</td>", EscapeHtml(c))
-                              : fmt::format("<td>{}</td>", EscapeHtml(c));
+      for (std::size_t c = 0; c < t->rows[r].size(); ++c)
+        *o += c < numeric.size() && numeric[c]
+                  ? fmt::format("<td class=\"num\">{}</td>", EscapeHtml(t->rows[r][c]))
+                  : fmt::format("<td>{}</td>", EscapeHtml(t->rows[r][c]));
       *o += "</tr>\n";
     }
     *o += "</tbody>\n</table>\n";

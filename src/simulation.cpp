@@ -241,6 +241,7 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
       return false;
     }
     row.displacement = iq.displacement;
+    row.p_EoT_actual_E = iq.p_EoT_E;
     row.dV_along = iq.dV_along;
     row.dV_cross = iq.dV_cross;
     row.commanded_B = last_cmd;

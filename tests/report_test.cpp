@@ -70,7 +70,7 @@ Plot TimePlot(std::size_t n) {
   p.title = "Wheel torque";
   p.x_label = "time t [s]";
   p.y_label = "torque [N m]";
-  PlotSeries s{"wheel 1", {}, {}, false};
+  PlotSeries s{"wheel 1", {}, {}, false, ""};
   for (std::size_t i = 0; i < n; ++i) {
     s.x.push_back(0.1 * i);
     s.y.push_back(5e-4 * std::sin(0.01 * i));
@@ -143,7 +143,7 @@ TEST(ReportFormat, TicksAreOneTwoFiveMultiplesInsideTheRange) {
   EXPECT_EQ(FormatTicks({-0.001, 0.0, 0.001}, 0.001),
             (std::vector<std::string>{"-0.001", "0", "0.001"}));
   EXPECT_EQ(FormatTicks({2e-5, 4e-5}, 2e-5), (std::vector<std::string>{"2e-5", "4e-5"}));
-  EXPECT_EQ(FormatTicks({1.5e-4, 2e-4}, 5e-5), (std::vector<std::string>{"1.5e-4", "2.0e-4"}));
+  EXPECT_EQ(FormatTicks({1.5e-4, 2e-4}, 5e-5), (std::vector<std::string>{"1.5e-4", "2e-4"}));
   EXPECT_EQ(FormatTicks({0, 1000, 2000}, 1000), (std::vector<std::string>{"0", "1000", "2000"}));
 }
 
@@ -195,6 +195,19 @@ TEST(ReportSvg, LimitsAreRedDashedAndInsideTheFrameEvenBeyondTheData) {
   EXPECT_EQ(lines, 2);
 }
 
+TEST(ReportSvg, LimitZoomNotesFarLimitsInsteadOfFlatteningTheData) {
+  Plot p = TimePlot(100);  // 5e-4 sin(0.01 i), i < 100: peak 5e-4 sin(0.99) = 4.18e-4
+  p.limits = {{1e-2, "±limit 0.01 N m", false, true}, {8e-4, "near", false, false}};
+  p.limit_zoom = 10;  // 0.01 is 24x the peak: off scale; 8e-4 is 1.9x: drawn
+  const std::string svg = RenderSvg(p);
+  EXPECT_NE(svg.find("▲ ±limit 0.01 N m - off scale, 24x the largest value"), std::string::npos)
+      << svg;
+  EXPECT_EQ(Count(svg, "stroke=\"#d62728\""), 1u) << "only the near limit is a line";
+  // The data fills the frame: the y ticks stop at the nice number above the near limit.
+  EXPECT_EQ(svg.find(">0.01<"), std::string::npos);
+  EXPECT_NE(svg.find(">8e-4<"), std::string::npos);
+}
+
 TEST(ReportSvg, SurvivesEmptySinglePointConstantAndNonFiniteData) {
   Plot p;
   p.title = "edge cases";
@@ -203,12 +216,12 @@ TEST(ReportSvg, SurvivesEmptySinglePointConstantAndNonFiniteData) {
   const std::string empty = RenderSvg(p);
   EXPECT_NE(empty.find("no data"), std::string::npos);
 
-  p.series = {{"single", {1.0}, {2.0}, false}};
+  p.series = {{"single", {1.0}, {2.0}, false, ""}};
   const std::string single = RenderSvg(p);
   EXPECT_EQ(Count(single, "<circle"), 1u);
   EXPECT_EQ(single.find("no data"), std::string::npos);
 
-  p.series = {{"constant", {0, 1, 2, 3}, {5e-7, 5e-7, 5e-7, 5e-7}, false}};
+  p.series = {{"constant", {0, 1, 2, 3}, {5e-7, 5e-7, 5e-7, 5e-7}, false, ""}};
   const std::string constant = RenderSvg(p);
   const auto constant_lines = Polylines(constant);
   ASSERT_EQ(constant_lines.size(), 1u);
@@ -223,8 +236,8 @@ TEST(ReportSvg, SurvivesEmptySinglePointConstantAndNonFiniteData) {
     EXPECT_LT(y, top + 0.9 * height);
   }
 
-  p.series = {{"holes", {0, 1, 2, 3, 4, 5}, {1, NAN, 2, INFINITY, 3, 4}, false},
-              {"all bad", {NAN, 1}, {1, -INFINITY}, true}};
+  p.series = {{"holes", {0, 1, 2, 3, 4, 5}, {1, NAN, 2, INFINITY, 3, 4}, false, ""},
+              {"all bad", {NAN, 1}, {1, -INFINITY}, true, ""}};
   p.limits = {{NAN, "bad limit", false, false}};
   const std::string holes = RenderSvg(p);
   for (const std::string& s : {empty, single, constant, holes}) {
@@ -262,7 +275,7 @@ TEST(ReportSvg, MapModeScalesLongitudeByCosLatitude) {
   p.x_label = "longitude [deg]";
   p.y_label = "latitude [deg]";
   // An L: 4 deg east then 2 deg north at 60 deg latitude.
-  p.series = {{"route", {10, 14, 14}, {60, 60, 62}, false}};
+  p.series = {{"route", {10, 14, 14}, {60, 60, 62}, false, ""}};
   const auto lines = Polylines(RenderSvg(p));
   ASSERT_EQ(lines.size(), 1u);
   const double dx = lines[0][1].first - lines[0][0].first;
@@ -278,7 +291,7 @@ TEST(ReportSvg, LogAxisSkipsNonPositiveValuesAndTicksDecades) {
   p.title = "log";
   p.x_label = "t [s]";
   p.y_label = "curvature [1/m]";
-  p.series = {{"k", {0, 1, 2, 3}, {1e-7, 0.0, -1.0, 1e-4}, false}};
+  p.series = {{"k", {0, 1, 2, 3}, {1e-7, 0.0, -1.0, 1e-4}, false, ""}};
   p.limits = {{1e-5, "bound", false, false}};
   const std::string svg = RenderSvg(p);
   for (const char* tick : {">1e-7<", ">1e-6<", ">1e-5<", ">1e-4<"})

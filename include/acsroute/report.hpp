@@ -27,11 +27,16 @@ enum class ReportStatus { kNone, kOk, kWarn, kFail };
 /// "", "ok", "warn", "fail".
 const char* StatusClass(ReportStatus status);
 
+/// The i-th colour of the plot palette (Tableau 10 without red, which marks limits), cycling;
+/// series without their own colour take PaletteColour(series index).
+const char* PaletteColour(std::size_t i);
+
 /// One line series of a plot: y(x) in the plot's units. Non-finite points are gaps.
 struct PlotSeries {
   std::string name;  ///< legend entry (may be empty: no legend entry)
   std::vector<double> x, y;
   bool dashed = false;
+  std::string colour;  ///< CSS colour ("#1f77b4"); empty: the palette's for the series' index
 };
 
 /// A limit drawn as a red dashed line across the plot, with its label at the line's end.
@@ -51,7 +56,12 @@ struct Plot {
   /// Map mode for ground tracks: x = longitude [deg], y = latitude [deg], scaled so that a
   /// degree of longitude is cos(mean latitude) of a degree of latitude on screen.
   bool map = false;
-  bool log_y = false;   ///< logarithmic y axis (values <= 0 are skipped like NaN)
+  bool log_y = false;  ///< logarithmic y axis (values <= 0 are skipped like NaN)
+  /// 0: every limit is inside the drawn range. > 0 (linear y only): a horizontal limit farther
+  /// from zero than limit_zoom times the data's largest |y| does not squash the data into a
+  /// flat line; the range fits the data and the limit is noted at the frame's top edge
+  /// ("▲ label - off scale, N x the largest value"), so small errors stay readable.
+  double limit_zoom = 0.0;
   std::string caption;  ///< how to read the plot (one or two sentences)
   int width = 760;      ///< [px] of the SVG viewBox
   int height = 340;     ///< [px]; map mode recomputes it from the aspect (200..560)
@@ -110,7 +120,7 @@ std::vector<double> NiceTicks(double lo, double hi, int target = 6);
 
 /// Tick labels for ticks with spacing `step`: fixed notation with as many decimals as the step
 /// needs where 1e-3 <= step and max |tick| < 1e6, otherwise scientific with the mantissa digits
-/// the step needs ("2.5e-4"); "0" for a zero tick.
+/// the step needs, trailing zeros trimmed ("2.5e-4", "3e-4"); "0" for a zero tick.
 std::vector<std::string> FormatTicks(const std::vector<double>& ticks, double step);
 
 /// Indices of the points of (x, y) kept for drawing: all finite points when there are at most
@@ -124,7 +134,8 @@ std::vector<std::size_t> DecimateMinMax(const std::vector<double>& x, const std:
 /// Renders a plot as a standalone SVG document (with the SVG namespace, for files and <img>).
 /// Robust to empty series (a "no data" note), single points (drawn as dots), constant data,
 /// non-finite values (gaps; "nan"/"inf" never appear in the output) and long series (at most
-/// ~2000 points each, see DecimateMinMax). Limits are always inside the drawn range.
+/// ~2000 points each, see DecimateMinMax). Limits are inside the drawn range, except those
+/// Plot::limit_zoom moves off scale.
 std::string RenderSvg(const Plot& plot);
 
 /// The whole document as one self-contained HTML5 page: inline CSS (screen and @media print),

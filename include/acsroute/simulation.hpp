@@ -55,9 +55,10 @@ struct SimulationOptions {
 /// One output row.
 struct SimulationRow {
   double t = 0;
-  Eigen::Vector3d euler_231 = Eigen::Vector3d::Zero();  ///< [rad] alpha1..3 of F = R_CR
-  Eigen::Vector3d w_RC_C = Eigen::Vector3d::Zero();     ///< [rad/s] relative rate, camera axes
-  double displacement = 0;                              ///< [m] |p_EoT actual - p_EoT desired|
+  Eigen::Vector3d euler_231 = Eigen::Vector3d::Zero();       ///< [rad] alpha1..3 of F = R_CR
+  Eigen::Vector3d w_RC_C = Eigen::Vector3d::Zero();          ///< [rad/s] relative rate, camera axes
+  double displacement = 0;                                   ///< [m] |p_EoT actual - p_EoT desired|
+  Eigen::Vector3d p_EoT_actual_E = Eigen::Vector3d::Zero();  ///< [m] actual observation point
   double dV_along = 0;  ///< [m/s] dV2, image-velocity error along the scan (focal plane)
   double dV_cross = 0;  ///< [m/s] dV3, across the scan
   Eigen::Vector3d commanded_B = Eigen::Vector3d::Zero();  ///< [N m] M_ctrl commanded
