@@ -86,6 +86,14 @@ PlotSeries BandSeries(const std::string& name, double b, double t0, double t1, b
   return s;
 }
 
+// The analytic prediction at the gains used: the pipeline's (tuned or the scenario's gains),
+// else the tuner's.
+const Prediction* Predicted(const PipelineResult& r) {
+  if (r.predicted) return &*r.predicted;
+  if (r.tuning) return &r.tuning->predicted;
+  return nullptr;
+}
+
 bool HasData(const Plot& p) {
   for (const PlotSeries& s : p.series)
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
@@ -351,6 +359,7 @@ ReportSection ChecksSection(const Scenario& sc, const PipelineResult& r) {
 ReportSection GainsSection(const Scenario& sc, const PipelineResult& r) {
   ReportSection s{"gains", "Gains", {}};
   const bool tuned = r.tuning.has_value();
+  const Prediction* pred = Predicted(r);
   if (tuned)
     s.blocks.push_back(ReportParagraph{
         fmt::format("Gains designed by the tuner (gains source: {}): the softest k_a, k_omega "
@@ -358,11 +367,17 @@ ReportSection GainsSection(const Scenario& sc, const PipelineResult& r) {
                     "constraints (wheel torque, bandwidth, damping). {}",
                     r.gains_source.empty() ? "tuned" : r.gains_source, r.tuning->verdict),
         r.tuning->feasible ? ReportStatus::kNone : ReportStatus::kFail});
+  else if (r.gains_source == "none")
+    s.blocks.push_back(ReportParagraph{
+        "No gains: the scenario gives none (control.k_a_Nm, control.k_omega_Nms) and no design "
+        "was run, so there is no closed loop to predict or simulate.",
+        ReportStatus::kWarn});
   else
     s.blocks.push_back(ReportParagraph{
-        fmt::format("Gains from the {} (control.k_a_Nm, control.k_omega_Nms); no gain design was "
-                    "run, so no predicted bounds are available.",
-                    r.gains_source.empty() ? "scenario" : r.gains_source),
+        fmt::format("Gains from the scenario (control.k_a_Nm, control.k_omega_Nms); no gain "
+                    "design was run. {}",
+                    pred ? "The predicted bounds below are the analytic model at these gains."
+                         : "No predicted bounds are available."),
         {}});
   s.blocks.push_back(ReportKeyValues{{
       {"k_a", Q(r.control.k_a, "N m")},
@@ -378,8 +393,8 @@ ReportSection GainsSection(const Scenario& sc, const PipelineResult& r) {
   for (int i = 0; i < 3; ++i) {
     const double J = sc.spacecraft.J_B(i, i);
     std::vector<std::string> row{kAxisNames[i], N(J)};
-    if (tuned) {
-      const AxisBounds& b = r.tuning->predicted.axes[i];
+    if (pred) {
+      const AxisBounds& b = pred->axes[i];
       row.insert(row.end(), {N(b.w_n), N(b.zeta), ToString(b.regime), N(b.attitude_tight * kArcsec),
                              N(b.rate_tight)});
     } else {
@@ -393,6 +408,22 @@ ReportSection GainsSection(const Scenario& sc, const PipelineResult& r) {
     axes.rows.push_back(row);
   }
   s.blocks.push_back(axes);
+  if (r.problem) {
+    const TuningProblem& pb = *r.problem;
+    auto vec = [](const Eigen::Vector3d& v, const char* unit) {
+      return fmt::format("{}, {}, {} {}", N(v.x()), N(v.y()), N(v.z()), unit);
+    };
+    s.blocks.push_back(ReportKeyValues{{
+        {"disturbance envelope M_max (x, y, z), with safety factor " + N(pb.options.safety_factor),
+         vec(pb.M_max, "N m")},
+        {"environment part (gravity gradient + aero)", vec(pb.envelope_environment, "N m")},
+        {"inertia-error part", vec(pb.envelope_inertia_error, "N m")},
+        {"feed-forward hold (ZOH) part", vec(pb.envelope_zoh, "N m")},
+        {"design targets (target / (1 + margin))",
+         fmt::format("{} displacement, {} image-velocity error", Q(pb.target_displacement, "m"),
+                     Q(pb.target_dV, "m/s"))},
+    }});
+  }
 
   if (tuned) {
     const TuningResult& tr = *r.tuning;
@@ -506,6 +537,7 @@ void AddPlotOrSentence(ReportSection* s, Plot p, const std::string& missing) {
 ReportSection PlotsSection(const Scenario& sc, const PipelineResult& r) {
   ReportSection s{"plots", "Plots", {}};
   const bool have_rows = !r.rows.empty();
+  const Prediction* pred = Predicted(r);
   const std::string no_rows =
       r.simulation ? "the simulation ran without keeping its time series (keep_series), so there "
                      "is nothing to draw."
@@ -567,15 +599,15 @@ ReportSection PlotsSection(const Scenario& sc, const PipelineResult& r) {
       }
       p.series.push_back(std::move(se));
     }
-    if (r.tuning && have_rows)
+    if (pred && have_rows)
       for (int i = 0; i < 3; ++i) {
-        const double b = r.tuning->predicted.axes[i].attitude_tight * kArcsec;
+        const double b = pred->axes[i].attitude_tight * kArcsec;
         p.limits.push_back(
             {b, fmt::format("±{} arcsec bound axis {}", N(b), kAxisNames[i]), false, true});
       }
-    p.caption = r.tuning ? "Red dashed: the predicted worst-case bound per axis (sec. 3.3, "
-                           "attitude_tight); the simulated angles should stay inside."
-                         : "No predicted bound is drawn: the gains were not designed.";
+    p.caption = pred ? "Red dashed: the predicted worst-case bound per axis (sec. 3.3, "
+                       "attitude_tight); the simulated angles should stay inside."
+                     : "No predicted bound is drawn: there is no analytic prediction.";
     AddPlotOrSentence(&s, std::move(p), no_rows);
   }
 
@@ -596,9 +628,9 @@ ReportSection PlotsSection(const Scenario& sc, const PipelineResult& r) {
     if (have_rows) {
       p.limits.push_back({sc.targets.max_displacement,
                           "target " + Q(sc.targets.max_displacement, "m"), false, false});
-      if (r.tuning)
-        p.series.push_back(BandSeries("predicted bound", r.tuning->predicted.max_displacement, t0,
-                                      t1, false, PaletteColour(6)));
+      if (pred)
+        p.series.push_back(
+            BandSeries("predicted bound", pred->max_displacement, t0, t1, false, PaletteColour(6)));
     }
     p.caption =
         "Distance between the simulated and the desired observation point on the "
@@ -626,11 +658,11 @@ ReportSection PlotsSection(const Scenario& sc, const PipelineResult& r) {
     if (have_rows) {
       p.limits.push_back({sc.targets.max_image_velocity_error,
                           "±target " + Q(sc.targets.max_image_velocity_error, "m/s"), false, true});
-      if (r.tuning) {
-        p.series.push_back(BandSeries("predicted bound dV2", r.tuning->predicted.max_dV_along, t0,
-                                      t1, true, PaletteColour(0)));
-        p.series.push_back(BandSeries("predicted bound dV3", r.tuning->predicted.max_dV_cross, t0,
-                                      t1, true, PaletteColour(1)));
+      if (pred) {
+        p.series.push_back(
+            BandSeries("predicted bound dV2", pred->max_dV_along, t0, t1, true, PaletteColour(0)));
+        p.series.push_back(
+            BandSeries("predicted bound dV3", pred->max_dV_cross, t0, t1, true, PaletteColour(1)));
       }
     }
     p.caption =

@@ -393,5 +393,36 @@ TEST(FeasibilityReport, MarkdownLinksOnlyFilesThatExist) {
   fs::remove_all(dir);
 }
 
+
+TEST(FeasibilityReport, RealPipelineReportDrawsThePredictionOnEveryErrorPlot) {
+  const Scenario sc = LoadScenario(kSrc + "/scenarios/paper-l1000.json");
+  PipelineOptions o;
+  o.keep_series = true;
+  o.force_tune = true;  // design gains even though the scenario gives them: the tuned path
+  const PipelineResult r = RunPipeline(sc, o);
+  ASSERT_TRUE(r.tuning.has_value());
+  ASSERT_TRUE(r.predicted.has_value());
+  ASSERT_FALSE(r.rows.empty());
+  const ReportDocument d = BuildFeasibilityReport(sc, r);
+  std::vector<std::string> ids;
+  for (const Plot* p : Plots(d)) ids.push_back(p->id);
+  EXPECT_EQ(ids, FeasibilityReportPlotIds());
+  const Plot* att = FindPlot(d, "attitude-error");
+  ASSERT_EQ(att->limits.size(), 3u);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_DOUBLE_EQ(att->limits[i].value, r.predicted->axes[i].attitude_tight * kArcsec);
+  bool band = false;
+  for (const PlotSeries& s : FindPlot(d, "displacement")->series)
+    band = band || s.name == "predicted bound";
+  EXPECT_TRUE(band);
+  const auto* t = std::get_if<ReportTable>(&Section(d, "confirmation").blocks.at(0));
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->rows.size(), r.confirmation.size());
+  const test_util::HtmlCheck c = test_util::CheckHtml(RenderHtml(d));
+  EXPECT_EQ(c.error, "");
+  EXPECT_NE(AllParagraphs(Section(d, "gains")).find("Gains designed by the tuner"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace acsroute
