@@ -33,7 +33,10 @@ std::string Percent(const std::optional<double>& margin) {
   // are written with 3 significant digits instead of a string of digits.
   const double pct = 100.0 * *margin;
   if (std::abs(pct) < 1e4) return fmt::format("{:+.1f}%", pct);
-  return (pct > 0 ? "+" : "") + FormatNumber(pct, 3) + "%";
+  const std::string sci = fmt::format("{:.2e}", pct);  // "1.19e+05" -> "1.19e5"
+  const std::size_t e = sci.find('e');
+  return (pct > 0 ? "+" : "") + sci.substr(0, e) + "e" +
+         std::to_string(std::stoi(sci.substr(e + 1))) + "%";
 }
 
 std::string Join(const std::vector<std::string>& parts, const std::string& sep) {
@@ -250,10 +253,11 @@ ReportSection InputsSection(const Scenario& sc) {
     t.rows.push_back({g, q, v});
   };
   const Ellipsoid& e = sc.earth.ellipsoid;
-  add("Earth", "ellipsoid a, 1/f", fmt::format("{}, {}", Q(e.a, "m"), N(1.0 / e.flattening)));
+  add("Earth", "ellipsoid a, 1/f",
+      fmt::format("{}, {}", FormatQuantity(e.a, "m", 8), FormatNumber(1.0 / e.flattening, 8)));
   add("Earth", "rotation rate", Q(sc.earth.rotation_rate, "rad/s"));
   const KeplerElements& el = sc.orbit.elements();
-  add("orbit", "semi-major axis", Q(el.semi_major_axis, "m"));
+  add("orbit", "semi-major axis", FormatQuantity(el.semi_major_axis, "m", 8));
   add("orbit", "eccentricity", N(el.eccentricity));
   add("orbit", "inclination, RAAN",
       fmt::format("{}, {}", Q(el.inclination * kDeg, "deg"), Q(el.raan * kDeg, "deg")));

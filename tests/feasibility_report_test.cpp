@@ -393,7 +393,6 @@ TEST(FeasibilityReport, MarkdownLinksOnlyFilesThatExist) {
   fs::remove_all(dir);
 }
 
-
 TEST(FeasibilityReport, RealPipelineReportDrawsThePredictionOnEveryErrorPlot) {
   const Scenario sc = LoadScenario(kSrc + "/scenarios/paper-l1000.json");
   PipelineOptions o;
