@@ -19,4 +19,8 @@ mkdir -p reports
 # Gain design (NLopt and Ipopt) with its closed-loop confirmation.
 ./build/acsroute tune scenarios/paper-l1000.json | tee reports/paper-l1000-tune.txt
 ./build/acsroute tune scenarios/paper-l1000.json --json > reports/paper-l1000-tune.json
-echo "wrote reports/paper-l1000-{check,simulation,reference,tune}.{txt,json} (+ CSV time series)"
+# The whole pipeline with the feasibility reports (HTML self-contained; Markdown with SVG plots).
+./build/acsroute run scenarios/paper-l1000.json --report reports/paper-l1000.html \
+  --report reports/paper-l1000.md | tee reports/paper-l1000-run.txt
+echo "wrote reports/paper-l1000.{html,md} (+ paper-l1000-plots/), and"
+echo "reports/paper-l1000-{check,simulation,reference,tune,run}.{txt,json} (+ CSV time series)"

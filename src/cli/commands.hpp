@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 namespace acsroute::cli {
 
@@ -81,5 +82,18 @@ struct GainsOptions {
 };
 void SetupGains(CLI::App& app, GainsOptions& opt);
 int RunGains(const GainsOptions& opt);
+
+}  // namespace acsroute::cli
+
+namespace acsroute::cli {
+
+struct RunOptions {
+  std::string scenario;
+  std::vector<std::string> reports;
+  bool json = false;
+  bool retune = false;
+};
+void SetupRun(CLI::App& app, RunOptions& opt);
+int RunRun(const RunOptions& opt);
 
 }  // namespace acsroute::cli

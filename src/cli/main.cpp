@@ -34,6 +34,11 @@ int main(int argc, char** argv) {
                           "choose the PD gains of law (7) from the analytic bounds (NLopt and "
                           "Ipopt) and confirm them by simulation"),
       tune);
+  RunOptions run;
+  SetupRun(*app.add_subcommand("run",
+                               "the whole pipeline: check, tune (unless the scenario gives gains), "
+                               "simulate, and an HTML/Markdown report"),
+           run);
   GainsOptions gains;
   SetupGains(*app.add_subcommand("gains",
                                  "gain table over a sweep of targets, disturbances and designs "
@@ -54,6 +59,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("simulate")) return RunSimulate(sim);
     if (app.got_subcommand("tune")) return RunTune(tune);
     if (app.got_subcommand("gains")) return RunGains(gains);
+    if (app.got_subcommand("run")) return RunRun(run);
     if (app.got_subcommand("batch")) return RunBatch(batch);
   } catch (const acsroute::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -1,0 +1,59 @@
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "acsroute/feasibility_io.hpp"
+#include "acsroute/feasibility_report.hpp"
+#include "acsroute/input_error.hpp"
+#include "acsroute/pipeline.hpp"
+#include "acsroute/pipeline_io.hpp"
+#include "acsroute/report.hpp"
+#include "acsroute/scenario.hpp"
+#include "commands.hpp"
+
+namespace acsroute::cli {
+
+void SetupRun(CLI::App& app, RunOptions& opt) {
+  app.add_option("SCENARIO", opt.scenario, "scenario JSON file")->required();
+  app.add_option("--report", opt.reports,
+                 "write a feasibility report: FILE.html (self-contained) or FILE.md (plots as SVG "
+                 "files beside it); repeatable");
+  app.add_flag("--json", opt.json, "print the result as JSON (stable keys, units in names)");
+  app.add_flag("--retune", opt.retune, "design gains even when the scenario gives them");
+}
+
+int RunRun(const RunOptions& opt) {
+  // Validate the report paths before the (longer) analysis, so a typo costs nothing.
+  for (const std::string& r : opt.reports) {
+    const std::string ext = std::filesystem::path(r).extension().string();
+    if (ext != ".html" && ext != ".md")
+      throw InputError::Detail(r, "--report",
+                               fmt::format("expected a file ending in .html or .md, found '{}'",
+                                           ext.empty() ? "no extension" : ext));
+    const std::filesystem::path dir = std::filesystem::path(r).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir))
+      throw InputError::Detail(r, "--report", "the directory does not exist");
+  }
+  const Scenario sc = LoadScenario(opt.scenario);
+  PipelineOptions po;
+  po.force_tune = opt.retune;
+  po.keep_series = !opt.reports.empty();
+  const PipelineResult r = RunPipeline(sc, po);
+  if (!opt.reports.empty()) {
+    const ReportDocument doc = BuildFeasibilityReport(sc, r);
+    for (const std::string& path : opt.reports) {
+      if (std::filesystem::path(path).extension() == ".html")
+        WriteHtmlReport(doc, path);
+      else
+        WriteMarkdownReport(doc, path);
+      if (!opt.json) fmt::print(stderr, "wrote {}\n", path);
+    }
+  }
+  if (opt.json)
+    fmt::print("{}\n", PipelineResultJson(sc, r, true).dump(2));
+  else
+    fmt::print("{}{}", FeasibilityText(sc, r.check), TuneText(sc, r));
+  return r.verdict == "feasible" ? kOk : kInfeasible;
+}
+
+}  // namespace acsroute::cli
