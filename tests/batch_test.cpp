@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "acsroute/batch_report.hpp"
 #include "acsroute/input_error.hpp"
 #include "acsroute/progress.hpp"
 
@@ -323,6 +324,35 @@ TEST(Progress, FormatShowsDoneTotalRateAndEta) {
             "batch [======>                 ] 5/20  2.5/s  ETA 6s");
   EXPECT_EQ(ProgressBar::Format("batch", 20, 20, 130.0),
             "batch [========================] 20/20  0.2/s  in 2m10s");
+}
+
+TEST(BatchReport, OneRowPerCandidateInSummaryOrderColouredByVerdictAndMargin) {
+  const RouteSet set = ParseRouteSet(kShortSet, "r.jsonl", Base());
+  TempDir d("report");
+  BatchOptions o;
+  o.out_dir = d.path;
+  const BatchOutcome r = RunBatch(set, kSrc, CheckOnlyEvaluator(), o);
+  const ReportDocument doc = BuildBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}});
+  ASSERT_EQ(doc.sections.size(), 2u);
+  const auto& table = std::get<ReportTable>(doc.sections[1].blocks.at(0));
+  ASSERT_EQ(table.rows.size(), r.rows.size());
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    EXPECT_EQ(table.rows[i][0], r.rows[i].id);
+    EXPECT_EQ(table.rows[i].size(), table.header.size());
+  }
+  // Feasible rows first (ok, or warn below a 5% margin), the error row last and red.
+  EXPECT_NE(table.row_status.front(), ReportStatus::kFail);
+  EXPECT_EQ(table.row_status.back(), ReportStatus::kFail);
+  EXPECT_EQ(table.rows.back()[1], "error");
+  EXPECT_EQ(doc.verdict_status, ReportStatus::kFail);
+  WriteBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}}, d.path);
+  const std::string html = ReadText(d.path / "batch-report.html");
+  const std::string md = ReadText(d.path / "batch-report.md");
+  for (const BatchRow& row : r.rows) {
+    EXPECT_NE(html.find(row.id), std::string::npos) << row.id;
+    EXPECT_NE(md.find(row.id), std::string::npos) << row.id;
+  }
+  EXPECT_NE(md.find("focal\\_length\\_m"), std::string::npos);  // the error, Markdown-escaped
 }
 
 // --- the executable ---

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "acsroute/batch.hpp"
+#include "acsroute/batch_report.hpp"
 #include "acsroute/progress.hpp"
 #include "commands.hpp"
 
@@ -21,7 +22,6 @@ void SetupBatch(CLI::App& app, BatchOptions& opt) {
   app.add_option("--shard", opt.shard, "take candidates with index % N == I (0 <= I < N)")
       ->capture_default_str();
   app.add_flag("--resume", opt.resume, "continue DIR/results.jsonl, skipping the ids there");
-  app.add_flag("--reports", opt.reports, "also write a report per candidate");
   app.add_flag("--check-only", opt.check_only,
                "feasibility screen only (no gain design, no simulation)");
   app.add_flag("--scenario-gains", opt.scenario_gains,
@@ -49,8 +49,10 @@ int RunBatch(const BatchOptions& opt) {
       "batch: {} candidates ({} computed, {} resumed): {} feasible, {} infeasible, {} "
       "geometry, {} errors\n",
       r.rows.size(), r.computed, r.resumed, r.feasible, r.infeasible, r.geometry, r.errors);
-  fmt::print("wrote {}, {}\n", (bo.out_dir / "results.jsonl").string(),
-             (bo.out_dir / "summary.csv").string());
+  WriteBatchReport(r, BatchReportInfo{opt.routes, opt.base, bo.shard}, bo.out_dir);
+  fmt::print("wrote {}, {}, {}, {}\n", (bo.out_dir / "results.jsonl").string(),
+             (bo.out_dir / "summary.csv").string(), (bo.out_dir / "batch-report.html").string(),
+             (bo.out_dir / "batch-report.md").string());
   if (r.errors > 0) return kBadInput;
   if (r.infeasible + r.geometry > 0) return kInfeasible;
   return kOk;
