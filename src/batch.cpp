@@ -13,6 +13,7 @@
 
 #include "acsroute/feasibility.hpp"
 #include "acsroute/feasibility_io.hpp"
+#include "acsroute/feasibility_report.hpp"
 #include "acsroute/geojson.hpp"
 #include "acsroute/input_error.hpp"
 #include "acsroute/pipeline_io.hpp"
@@ -375,7 +376,7 @@ void FillMargins(BatchRow& row, const std::vector<Check>& checks) {
 }  // namespace
 
 CandidateEvaluator CheckOnlyEvaluator() {
-  return [](const Scenario& sc) {
+  return [](const Scenario& sc, const BatchCandidate&) {
     const ReferenceGenerator gen = sc.reference_generator();
     const FeasibilityResult r = CheckFeasibility(gen, sc.reference_options(), sc.spacecraft,
                                                  sc.disturbances, FeasibilityOptions{});
@@ -388,9 +389,34 @@ CandidateEvaluator CheckOnlyEvaluator() {
   };
 }
 
-CandidateEvaluator PipelineEvaluator(const PipelineOptions& options) {
-  return [options](const Scenario& sc) {
+std::string ReportFileStem(const std::string& id, std::size_t index) {
+  std::string stem = id;
+  bool changed = stem.empty() || stem.front() == '.';
+  for (char& c : stem) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '.' || c == '_' || c == '-';
+    if (!keep) {
+      c = '_';
+      changed = true;
+    }
+  }
+  if (!stem.empty() && stem.front() == '.') stem.front() = '_';
+  return changed ? fmt::format("{}-{}", stem, index) : stem;
+}
+
+CandidateEvaluator PipelineEvaluator(const PipelineOptions& pipeline_options,
+                                     const std::optional<std::filesystem::path>& report_dir) {
+  PipelineOptions options = pipeline_options;
+  if (report_dir) options.keep_series = true;  // the report plots the simulated series
+  return [options, report_dir](const Scenario& sc, const BatchCandidate& candidate) {
     const PipelineResult r = RunPipeline(sc, options);
+    if (report_dir) {
+      const ReportDocument doc = BuildFeasibilityReport(sc, r);
+      const std::filesystem::path stem =
+          *report_dir / ReportFileStem(candidate.id, candidate.index);
+      WriteHtmlReport(doc, stem.string() + ".html");
+      WriteMarkdownReport(doc, stem.string() + ".md");
+    }
     BatchRow row;
     row.verdict = r.verdict;
     row.reasons = r.reasons;
@@ -425,7 +451,7 @@ BatchRow EvaluateCandidate(const BatchCandidate& candidate, const std::filesyste
       row.error = candidate.error;
     } else {
       const Scenario sc = ParseScenario(candidate.scenario, candidate.location, base_dir);
-      row = evaluate(sc);
+      row = evaluate(sc, candidate);
     }
   } catch (const std::exception& e) {
     row = BatchRow{};

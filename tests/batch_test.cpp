@@ -225,9 +225,9 @@ TEST(BatchRun, ResumeAfterAKilledRunRecomputesOnlyTheTruncatedAndMissingCandidat
   EXPECT_THROW(RunBatch(set, kSrc, CheckOnlyEvaluator(), o), InputError);  // needs --resume
   std::atomic<int> evaluated{0};
   const CandidateEvaluator check = CheckOnlyEvaluator();
-  const CandidateEvaluator counting = [&](const Scenario& sc) {
+  const CandidateEvaluator counting = [&](const Scenario& sc, const BatchCandidate& c) {
     ++evaluated;
-    return check(sc);
+    return check(sc, c);
   };
   o.resume = true;
   const BatchOutcome second = RunBatch(set, kSrc, counting, o);
@@ -353,6 +353,33 @@ TEST(BatchReport, OneRowPerCandidateInSummaryOrderColouredByVerdictAndMargin) {
     EXPECT_NE(md.find(row.id), std::string::npos) << row.id;
   }
   EXPECT_NE(md.find("focal\\_length\\_m"), std::string::npos);  // the error, Markdown-escaped
+}
+
+TEST(BatchReport, PerCandidateReportsAreWrittenUnderFileSafeNames) {
+  EXPECT_EQ(ReportFileStem("paper-l1000", 3), "paper-l1000");
+  EXPECT_EQ(ReportFileStem("a/b c", 3), "a_b_c-3");
+  EXPECT_EQ(ReportFileStem("..", 4), "_.-4");
+  EXPECT_EQ(ReportFileStem("#2", 2), "_2-2");
+  const RouteSet set =
+      ParseRouteSet(Lines(kShortSet)[0] + "\n" + Lines(kShortSet)[4] + "\n", "r.jsonl", Base());
+  TempDir d("reports");
+  BatchOptions o;
+  o.out_dir = d.path;
+  std::filesystem::create_directories(d.path / "reports");
+  PipelineOptions po;
+  po.force_tune = true;
+  const BatchOutcome r = RunBatch(set, kSrc, PipelineEvaluator(po, d.path / "reports"), o);
+  EXPECT_EQ(r.feasible, 1u);
+  EXPECT_EQ(r.geometry, 1u);
+  for (const char* stem : {"l1000", "oblique"}) {
+    EXPECT_TRUE(std::filesystem::exists(d.path / "reports" / (std::string(stem) + ".html")));
+    EXPECT_TRUE(std::filesystem::exists(d.path / "reports" / (std::string(stem) + ".md")));
+  }
+  // The results do not depend on whether reports were written.
+  BatchOptions o2;
+  o2.out_dir = d.path / "plain";
+  RunBatch(set, kSrc, PipelineEvaluator(po), o2);
+  EXPECT_EQ(ReadText(d.path / "plain" / "summary.csv"), ReadText(d.path / "summary.csv"));
 }
 
 // --- the executable ---

@@ -106,9 +106,11 @@ BatchRow BatchRowFromJson(const nlohmann::json& j, const std::string& file);
 /// depth, so results.jsonl is identical between runs.
 void StripTimings(nlohmann::json& j);
 
-/// Evaluates one parsed scenario, filling verdict and the result fields of a row (id, index and
-/// ok are set by the runner). May throw: the runner turns any exception into an error row.
-using CandidateEvaluator = std::function<BatchRow(const Scenario&)>;
+/// Evaluates one parsed scenario (of `candidate`), filling verdict and the result fields of a row
+/// (id, index and ok are set by the runner). Called concurrently from several threads, so it
+/// must not modify shared state. May throw: the runner turns any exception into an error row.
+using CandidateEvaluator =
+    std::function<BatchRow(const Scenario& scenario, const BatchCandidate& candidate)>;
 
 /// Screen only (CheckFeasibility with its default options): verdict from the hard checks and
 /// the geometry, detail = FeasibilityJson. No gains, no simulation.
@@ -118,7 +120,16 @@ CandidateEvaluator CheckOnlyEvaluator();
 /// `options`; verdict and reasons are the pipeline's, detail = PipelineResultJson without
 /// timings. A failure the pipeline reports (unreachable targets, a failed simulation) is a
 /// verdict with reasons, not an error row.
-CandidateEvaluator PipelineEvaluator(const PipelineOptions& options);
+/// With `report_dir`, also writes each candidate's report (BuildFeasibilityReport, with the
+/// simulated series kept) to report_dir / (ReportFileStem(id, index) + ".html" and ".md"); a
+/// write failure makes the candidate an error row.
+CandidateEvaluator PipelineEvaluator(const PipelineOptions& options,
+                                     const std::optional<std::filesystem::path>& report_dir = {});
+
+/// File stem of a candidate's report: the id where it is made of [A-Za-z0-9._-] and does not
+/// start with '.', else the id with every other character replaced by '_' followed by
+/// "-INDEX" (so two ids never share a file).
+std::string ReportFileStem(const std::string& id, std::size_t index);
 
 /// Parses and evaluates one candidate; never throws: an entry error, an InputError of the
 /// scenario ("ROUTES:line 7 (id a): satellite.wheels.max_torque_Nm: expected ...") or any

@@ -4,6 +4,7 @@
 
 #include "acsroute/batch.hpp"
 #include "acsroute/batch_report.hpp"
+#include "acsroute/input_error.hpp"
 #include "acsroute/progress.hpp"
 #include "commands.hpp"
 
@@ -22,6 +23,8 @@ void SetupBatch(CLI::App& app, BatchOptions& opt) {
   app.add_option("--shard", opt.shard, "take candidates with index % N == I (0 <= I < N)")
       ->capture_default_str();
   app.add_flag("--resume", opt.resume, "continue DIR/results.jsonl, skipping the ids there");
+  app.add_flag("--reports", opt.reports,
+               "also write a report per candidate to DIR/reports/ID.{html,md}");
   app.add_flag("--check-only", opt.check_only,
                "feasibility screen only (no gain design, no simulation)");
   app.add_flag("--scenario-gains", opt.scenario_gains,
@@ -43,7 +46,18 @@ int RunBatch(const BatchOptions& opt) {
   PipelineOptions po;
   po.force_tune = !opt.scenario_gains;
   po.confirm = !opt.no_confirm;
-  const CandidateEvaluator evaluate = opt.check_only ? CheckOnlyEvaluator() : PipelineEvaluator(po);
+  if (opt.reports && opt.check_only)
+    throw InputError::Detail("--reports", "",
+                             "per-candidate reports need the pipeline: drop --check-only");
+  std::optional<std::filesystem::path> report_dir;
+  if (opt.reports) {
+    report_dir = bo.out_dir / "reports";
+    std::error_code ec;
+    std::filesystem::create_directories(*report_dir, ec);
+    if (ec) throw InputError::Detail(report_dir->string(), "", "cannot create the directory");
+  }
+  const CandidateEvaluator evaluate =
+      opt.check_only ? CheckOnlyEvaluator() : PipelineEvaluator(po, report_dir);
   const BatchOutcome r = acsroute::RunBatch(set, base_dir, evaluate, bo);
   fmt::print(
       "batch: {} candidates ({} computed, {} resumed): {} feasible, {} infeasible, {} "

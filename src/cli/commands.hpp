@@ -64,6 +64,7 @@ struct BatchOptions {
   int threads = 0;
   std::string shard = "0/1";
   bool resume = false;
+  bool reports = false;
   bool check_only = false;
   bool scenario_gains = false;
   bool no_confirm = false;
