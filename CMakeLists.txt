@@ -30,6 +30,11 @@ if(ACSROUTE_WERROR)
 endif()
 if(ACSROUTE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++'s std::regex when the
+  # sanitizers instrument -O1 code (the Release build, which sees the same code, is clean).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 

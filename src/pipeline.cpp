@@ -55,7 +55,10 @@ PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
     res.reasons.push_back(res.reference.failure->message);
     return res;
   }
-  for (const std::string& r : res.check.reasons) res.reasons.push_back(r);
+  // Only failed hard checks decide; the curvature screen (12) is an estimate (soft) and is
+  // reported by the check itself, not counted against the route.
+  for (const Check& c : res.check.checks)
+    if (c.hard && !c.passed) res.reasons.push_back(c.reason);
 
   // Gains: designed, or the scenario's with their prediction.
   t0 = std::chrono::steady_clock::now();
