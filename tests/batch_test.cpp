@@ -19,6 +19,7 @@
 #include "acsroute/batch_report.hpp"
 #include "acsroute/input_error.hpp"
 #include "acsroute/progress.hpp"
+#include "cli_runner.hpp"
 
 namespace acsroute {
 namespace {
@@ -384,27 +385,8 @@ TEST(BatchReport, PerCandidateReportsAreWrittenUnderFileSafeNames) {
 
 // --- the executable ---
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
-
-RunResult RunCli(const std::string& args) {
-  const std::filesystem::path err_file =
-      std::filesystem::temp_directory_path() / ("acsroute_batch_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(ACSROUTE_CLI_PATH) + " " + args + " 2>" + err_file.string();
-  RunResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = ReadText(err_file);
-  std::filesystem::remove(err_file);
-  return r;
-}
+using acsroute::testing::RunCli;
+using acsroute::testing::RunResult;
 
 TEST(BatchCli, ErrorRowGivesExitCode2AndTheOthersGoOn) {
   TempDir d("cli");
