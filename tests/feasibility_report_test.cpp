@@ -12,7 +12,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <regex>
 
 #include "acsroute/bounds.hpp"
 #include "acsroute/earth.hpp"
@@ -335,8 +334,8 @@ TEST(FeasibilityReport, HtmlParsesHasEverySectionAndPlotAndNoUrlsOrNonFiniteText
   EXPECT_FALSE(test_util::HasToken(text, "nan"));
   EXPECT_FALSE(test_util::HasToken(text, "inf"));
   // Numbers are for humans: no run of 9 or more digits anywhere in the visible text.
-  std::smatch m;
-  EXPECT_FALSE(std::regex_search(text, m, std::regex("[0-9]{9,}"))) << m.str();
+  const std::string digits = test_util::LongestDigitRun(text);
+  EXPECT_LT(digits.size(), 9u) << digits;
   // Each plot of ~3000 samples per series stays below ~2000 points per series.
   EXPECT_LT(html.size(), 2'000'000u);
 }
@@ -382,11 +381,12 @@ TEST(FeasibilityReport, MarkdownLinksOnlyFilesThatExist) {
   const fs::path md = dir / "paper-l1000-report.md";
   WriteMarkdownReport(BuildFeasibilityReport(Full().sc, Full().r), md);
   const std::string text = test_util::ReadText(md);
-  const std::regex link("\\]\\(([^)#][^)]*)\\)");
   std::size_t links = 0;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator();
-       ++it, ++links)
-    EXPECT_TRUE(fs::exists(dir / (*it)[1].str())) << (*it)[1];
+  for (const std::string& target : test_util::MarkdownLinkTargets(text)) {
+    if (target.rfind('#', 0) == 0) continue;  // in-page anchors, checked below
+    ++links;
+    EXPECT_TRUE(fs::exists(dir / target)) << target;
+  }
   EXPECT_EQ(links, FeasibilityReportPlotIds().size());
   for (const std::string& id : FeasibilityReportSectionIds())
     EXPECT_NE(text.find("<a id=\"" + id + "\"></a>"), std::string::npos) << id;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -168,6 +169,63 @@ inline bool HasToken(const std::string& text, const std::string& word) {
     if (left && right) return true;
   }
   return false;
+}
+
+// Small parsers for the tests (no std::regex: GCC 12 at -O1 with the sanitizers reports
+// false "maybe-uninitialized" warnings inside libstdc++'s <regex>, and the suite builds with
+// -Werror).
+
+// Every tag `<name ...>` or `<name .../>` of `markup` that contains `must_contain`.
+inline std::vector<std::string> Tags(const std::string& markup, const std::string& name,
+                                     const std::string& must_contain = "") {
+  std::vector<std::string> out;
+  const std::string open = "<" + name + " ";
+  for (std::size_t p = markup.find(open); p != std::string::npos; p = markup.find(open, p + 1)) {
+    const std::size_t e = markup.find('>', p);
+    if (e == std::string::npos) break;
+    const std::string tag = markup.substr(p, e - p + 1);
+    if (tag.find(must_contain) != std::string::npos) out.push_back(tag);
+  }
+  return out;
+}
+
+// The value of attribute `attr` in a tag ("" when absent).
+inline std::string Attr(const std::string& tag, const std::string& attr) {
+  const std::string key = " " + attr + "=\"";
+  const std::size_t p = tag.find(key);
+  if (p == std::string::npos) return "";
+  const std::size_t b = p + key.size();
+  return tag.substr(b, tag.find('"', b) - b);
+}
+
+inline double AttrNumber(const std::string& tag, const std::string& attr) {
+  const std::string v = Attr(tag, attr);
+  return v.empty() ? NAN : std::stod(v);
+}
+
+// Targets of the Markdown links "[text](target)" and "![alt](target)", in order.
+inline std::vector<std::string> MarkdownLinkTargets(const std::string& text) {
+  std::vector<std::string> out;
+  for (std::size_t p = text.find("]("); p != std::string::npos; p = text.find("](", p + 2)) {
+    const std::size_t e = text.find(')', p + 2);
+    if (e == std::string::npos) break;
+    out.push_back(text.substr(p + 2, e - p - 2));
+  }
+  return out;
+}
+
+// The longest run of consecutive digits in `text`.
+inline std::string LongestDigitRun(const std::string& text) {
+  std::string best, cur;
+  for (char c : text) {
+    if (std::isdigit(static_cast<unsigned char>(c))) {
+      cur += c;
+      if (cur.size() > best.size()) best = cur;
+    } else {
+      cur.clear();
+    }
+  }
+  return best;
 }
 
 struct CommandResult {

@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <regex>
 #include <string>
 
 #include "html_check.hpp"
@@ -43,11 +42,9 @@ class TempDir {
 // All "points" attributes of the polylines, parsed.
 std::vector<std::vector<std::pair<double, double>>> Polylines(const std::string& svg) {
   std::vector<std::vector<std::pair<double, double>>> out;
-  const std::regex re("points=\"([^\"]*)\"");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), re); it != std::sregex_iterator();
-       ++it) {
+  for (const std::string& tag : test_util::Tags(svg, "polyline")) {
     std::vector<std::pair<double, double>> pts;
-    std::istringstream in((*it)[1].str());
+    std::istringstream in(test_util::Attr(tag, "points"));
     std::string pair;
     while (in >> pair) {
       const std::size_t c = pair.find(',');
@@ -56,6 +53,16 @@ std::vector<std::vector<std::pair<double, double>>> Polylines(const std::string&
     out.push_back(pts);
   }
   return out;
+}
+
+// The plot frame: the one unfilled rectangle of the SVG.
+struct Frame {
+  double top = NAN, height = NAN;
+};
+Frame FrameOf(const std::string& svg) {
+  const std::vector<std::string> r = test_util::Tags(svg, "rect", "fill=\"none\"");
+  if (r.size() != 1) return {};
+  return {test_util::AttrNumber(r[0], "y"), test_util::AttrNumber(r[0], "height")};
 }
 
 std::size_t Count(const std::string& s, const std::string& what) {
@@ -178,21 +185,14 @@ TEST(ReportSvg, LimitsAreRedDashedAndInsideTheFrameEvenBeyondTheData) {
   EXPECT_NE(svg.find("torque [N m]"), std::string::npos);
   EXPECT_NE(svg.find(">wheel 1<"), std::string::npos) << "legend entry";
   // Both limit lines lie within the frame rectangle's vertical extent.
-  const std::regex frame(
-      "<rect x=\"[0-9.]+\" y=\"([0-9.]+)\" width=\"[0-9.]+\" height=\"([0-9.]+)\" "
-      "fill=\"none\"");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(svg, m, frame));
-  const double top = std::stod(m[1]), bottom = top + std::stod(m[2]);
-  const std::regex limit("y1=\"([0-9.]+)\" x2=\"[0-9.]+\" y2=\"[0-9.]+\" stroke=\"#d62728\"");
-  int lines = 0;
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), limit); it != std::sregex_iterator();
-       ++it, ++lines) {
-    const double y = std::stod((*it)[1]);
-    EXPECT_GE(y, top);
-    EXPECT_LE(y, bottom);
+  const Frame f = FrameOf(svg);
+  const std::vector<std::string> lines = test_util::Tags(svg, "line", "stroke=\"#d62728\"");
+  for (const std::string& l : lines) {
+    const double y = test_util::AttrNumber(l, "y1");
+    EXPECT_GE(y, f.top) << l;
+    EXPECT_LE(y, f.top + f.height) << l;
   }
-  EXPECT_EQ(lines, 2);
+  EXPECT_EQ(lines.size(), 2u);
 }
 
 TEST(ReportSvg, LimitZoomNotesFarLimitsInsteadOfFlatteningTheData) {
@@ -226,14 +226,10 @@ TEST(ReportSvg, SurvivesEmptySinglePointConstantAndNonFiniteData) {
   const auto constant_lines = Polylines(constant);
   ASSERT_EQ(constant_lines.size(), 1u);
   // The constant line is drawn in the middle of a widened range, not on a zero-height axis.
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(constant, m,
-                                std::regex("y=\"([0-9.]+)\" width=\"[0-9.]+\" height=\"([0-9.]+)\" "
-                                           "fill=\"none\"")));
-  const double top = std::stod(m[1]), height = std::stod(m[2]);
+  const Frame f = FrameOf(constant);
   for (const auto& [x, y] : constant_lines[0]) {
-    EXPECT_GT(y, top + 0.1 * height);
-    EXPECT_LT(y, top + 0.9 * height);
+    EXPECT_GT(y, f.top + 0.1 * f.height);
+    EXPECT_LT(y, f.top + 0.9 * f.height);
   }
 
   p.series = {{"holes", {0, 1, 2, 3, 4, 5}, {1, NAN, 2, INFINITY, 3, 4}, false, ""},
@@ -260,11 +256,11 @@ TEST(ReportSvg, HugeSeriesAreDecimatedAndTheSpikeStillReachesTheTop) {
   EXPECT_LE(lines[0].size(), 2002u);
   double min_y = 1e9;
   for (const auto& [x, y] : lines[0]) min_y = std::min(min_y, y);
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(svg, m, std::regex("height=\"([0-9.]+)\" fill=\"none\"")));
-  // SVG y grows downwards: the spike is the topmost point, within the 3% headroom + rounding
-  // to the next tick (at most one tick step, < 25% of the frame) of the frame's top.
-  EXPECT_LT(min_y, 0.5 * std::stod(m[1]));
+  const Frame f = FrameOf(svg);
+  // SVG y grows downwards: the spike is the topmost point, below the frame's top by the 3%
+  // headroom and the rounding up to the next tick (range [-0.2, 1.2] with 0.2 steps: 14%); a
+  // decimation that dropped the spike would put the top point near the middle (the signal).
+  EXPECT_LT(min_y, f.top + 0.25 * f.height);
   EXPECT_LT(svg.size(), 200000u) << "2000 points of ~12 bytes plus the frame";
 }
 
@@ -396,25 +392,26 @@ TEST(ReportMarkdown, LinksOnlyFilesThatExistAndEscapesTables) {
   const fs::path svg_dir = WriteMarkdownReport(SampleDocument(), md);
   EXPECT_EQ(svg_dir, dir.path() / "report-plots");
   const std::string text = ReadText(md);
-  const std::regex link("!?\\[[^\\]]*\\]\\(([^)#][^)]*)\\)");
-  int links = 0;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator();
-       ++it, ++links) {
-    const fs::path target = dir.path() / (*it)[1].str();
-    EXPECT_TRUE(fs::exists(target)) << target;
-    const std::string svg = ReadText(target);
+  int links = 0, anchors = 0;
+  for (const std::string& target : test_util::MarkdownLinkTargets(text)) {
+    if (target.rfind('#', 0) == 0) {
+      // An in-page link points at an anchor the file defines.
+      ++anchors;
+      EXPECT_NE(text.find("<a id=\"" + target.substr(1) + "\"></a>"), std::string::npos) << target;
+      continue;
+    }
+    ++links;
+    const fs::path file = dir.path() / target;
+    EXPECT_TRUE(fs::exists(file)) << file;
+    const std::string svg = ReadText(file);
     EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
   }
   EXPECT_EQ(links, 2);
+  EXPECT_EQ(anchors, 3);  // the contents line
   EXPECT_NE(text.find("| momentum\\|y | -0.3 | NO |"), std::string::npos) << text;
   EXPECT_NE(text.find("- **pipe\\|key:** v\\|w"), std::string::npos) << text;
   EXPECT_NE(text.find("<a id=\"checks\"></a>"), std::string::npos);
   EXPECT_NE(text.find("> **Verdict (OK):**"), std::string::npos);
-  // Every in-page link points at an anchor the file defines.
-  const std::regex anchor_link("\\]\\(#([a-z0-9-]+)\\)");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), anchor_link);
-       it != std::sregex_iterator(); ++it)
-    EXPECT_NE(text.find("<a id=\"" + (*it)[1].str() + "\"></a>"), std::string::npos) << (*it)[1];
   for (const auto& e : fs::directory_iterator(svg_dir))
     EXPECT_NE(e.path().extension(), ".partial") << e.path();
 }
