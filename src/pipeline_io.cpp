@@ -6,14 +6,16 @@
 #include <cmath>
 
 #include "acsroute/feasibility_io.hpp"
+#include "json_number.hpp"
 
 namespace acsroute {
 namespace {
 
 using nlohmann::json;
 
-json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json Vec(const Eigen::Vector3d& v) { return json::array({Num(v[0]), Num(v[1]), Num(v[2])}); }
+// Non-finite numbers become null, as in every other output (json_number.hpp).
+json Num(double v) { return detail::JsonNumber(v); }
+json Vec(const Eigen::Vector3d& v) { return detail::JsonVector(v); }
 
 }  // namespace
 

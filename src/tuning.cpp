@@ -268,6 +268,17 @@ double SampleDV(const ImagingSensitivity& s, int j, const Eigen::Vector3d& a,
   return s.G_psi.row(j).cwiseAbs().dot(a) + s.G_w.row(j).cwiseAbs().dot(w);
 }
 
+// Torque budget of wheel axis i, normalised, with its derivatives in z: the feed-forward plus the
+// feedback bound 2 k_a a_i + k_w w_i; d(2 k_a a)/dz = 2 k_a a e_x + 2 k_a da/dz and
+// d(k_w w)/dz = k_w w e_y + k_w dw/dz.
+ConstraintGradient TorqueRow(const TuningProblem& pb, const AxisState& s, double k_a, double k_w,
+                             int i) {
+  const double ta = 2.0 * k_a * s.a[i], tw = k_w * s.w[i];
+  return {(pb.feedforward_torque[i] + ta + tw) / pb.max_torque - 1.0,
+          (ta + 2.0 * k_a * s.da(i, 0) + k_w * s.dw(i, 0)) / pb.max_torque,
+          (2.0 * k_a * s.da(i, 1) + tw + k_w * s.dw(i, 1)) / pb.max_torque};
+}
+
 constexpr int kNumConstraints = 9;
 
 }  // namespace
@@ -348,12 +359,7 @@ std::vector<ConstraintGradient> ConstraintGradients(const TuningProblem& pb, dou
     }
   }
   for (int i = 0; i < 3; ++i) {
-    const double ta = 2.0 * k_a * s.a[i], tw = k_w * s.w[i];
-    const double value = pb.feedforward_torque[i] + ta + tw;
-    // d(2 k_a a)/dz = 2 k_a a e_x + 2 k_a da/dz; d(k_w w)/dz = k_w w e_y + k_w dw/dz.
-    out[3 + i] = {value / pb.max_torque - 1.0,
-                  (ta + 2.0 * k_a * s.da(i, 0) + k_w * s.dw(i, 0)) / pb.max_torque,
-                  (2.0 * k_a * s.da(i, 1) + tw + k_w * s.dw(i, 1)) / pb.max_torque};
+    out[3 + i] = TorqueRow(pb, s, k_a, k_w, i);
   }
   // bandwidth: w_n = sqrt(2 k_a / J_min) -> d/dln k_a = w_n / 2.
   if (pb.control_rate > 0) {
@@ -670,10 +676,8 @@ class TuningNlp final : public Ipopt::TNLP {
       }
     }
     for (int i = 0; i < 3; ++i) {
-      const double ta = 2.0 * k_a * s.a[i], tw = k_w * s.w[i];
-      put((pb_.feedforward_torque[i] + ta + tw) / pb_.max_torque - 1.0,
-          (ta + 2.0 * k_a * s.da(i, 0) + k_w * s.dw(i, 0)) / pb_.max_torque,
-          (2.0 * k_a * s.da(i, 1) + tw + k_w * s.dw(i, 1)) / pb_.max_torque);
+      const ConstraintGradient t = TorqueRow(pb_, s, k_a, k_w, i);
+      put(t.value, t.d_ln_k_a, t.d_ln_k_omega);
     }
     const double Jmin = pb_.J_axis.minCoeff(), Jmax = pb_.J_axis.maxCoeff();
     if (pb_.control_rate > 0) {
