@@ -2,9 +2,18 @@
 # Installs the Debian packages acsroute needs, skipping those already present.
 # Usage: bash scripts/install-deps.sh   (as root, or with sudo available)
 set -euo pipefail
+# Every package is named here, also those another one happens to pull in today: a bare Debian 12
+# (debootstrap --variant=minbase) has nothing else. scripts/check-fresh-machine.sh proves it there;
+# tests/deps/check-link-packages.sh (a CTest test) checks that every library the build links is
+# owned by a package this list installs.
 packages=(
-  g++ make cmake pkg-config clang-format
-  libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  # Toolchain. git: the test script lists the sources with git ls-files.
+  g++ make cmake pkg-config clang-format git
+  libeigen3-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  # Ipopt. Its pkg-config file links -llapack -lblas -ldmumps_seq -lgfortran -lquadmath, but
+  # coinor-libipopt-dev pulls only the runtime liblapack3/libblas3: the development links (.so)
+  # come from liblapack-dev and libblas-dev (issue 10), gfortran's from libgfortran-12-dev.
+  coinor-libipopt-dev libmumps-seq-dev liblapack-dev libblas-dev libgfortran-12-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # Report tests: headless rendering of the HTML report (large, ~100 MB with its libraries) and
   # an independent XML parser (xmllint). The tests skip with a message when these are absent.
