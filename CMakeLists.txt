@@ -20,9 +20,14 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PkgConfig REQUIRED)
-# Parallel batch runs and gain tables (docs/batch.md): GCC's libgomp, part of the toolchain.
 find_package(OpenMP REQUIRED)
+include(GNUInstallDirs)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# Fail now, naming the Debian package, if a library a dependency names is missing (issue 10).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DependencyGuard.cmake)
+acsroute_require_pkg_libraries(IPOPT ipopt)
+acsroute_require_target_files(NLopt::nlopt fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11
+                              Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 set(ACSROUTE_WARNINGS -Wall -Wextra -Wpedantic)
 if(ACSROUTE_WERROR)
@@ -38,45 +43,107 @@ if(ACSROUTE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Core library: every module except the CLI front end. Sources are globbed so that a new module
-# needs no edit here; CONFIGURE_DEPENDS re-globs on every build.
-file(GLOB ACSROUTE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(acsroute_core STATIC ${ACSROUTE_SOURCES})
-target_include_directories(acsroute_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_options(acsroute_core PRIVATE ${ACSROUTE_WARNINGS})
-# Ipopt's headers trigger -Wpedantic/-Wunused warnings of their own: include them as system headers.
-target_link_libraries(acsroute_core PUBLIC Eigen3::Eigen NLopt::nlopt nlohmann_json::nlohmann_json
-                                           fmt::fmt PkgConfig::IPOPT)
-# OpenMP for the candidate loops only: Eigen's own OpenMP parallelism stays off (fixed-size maths,
-# and results must not depend on the thread count).
-target_link_libraries(acsroute_core PRIVATE OpenMP::OpenMP_CXX)
-target_compile_definitions(acsroute_core PRIVATE EIGEN_DONT_PARALLELIZE)
-target_compile_definitions(acsroute_core PUBLIC ACSROUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Layers (docs/architecture.md), lowest first. Each is a library of its own, src/<layer>/*.cpp
+# with its headers in include/acsroute/<layer>/, and links only the layer below it. A layer's
+# compiler sees only its own and the lower layers' headers: each target's include path is a
+# staging directory build/layers/<layer>/acsroute/<layer> (a link to include/acsroute/<layer>),
+# so an upward #include is "No such file or directory" at build time.
+set(ACSROUTE_LAYERS math models guidance analysis simulation pipeline io report batch)
+set(_below "")
+foreach(layer IN LISTS ACSROUTE_LAYERS)
+  set(target acsroute_${layer})
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/*.cpp)
+  set(stage ${CMAKE_CURRENT_BINARY_DIR}/layers/${layer})
+  file(MAKE_DIRECTORY ${stage}/acsroute)
+  if(NOT EXISTS ${stage}/acsroute/${layer})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/include/acsroute/${layer}
+         ${stage}/acsroute/${layer} SYMBOLIC)
+  endif()
+  if(layer_sources)
+    add_library(${target} STATIC ${layer_sources})
+    set(scope PUBLIC)
+    target_compile_options(${target} PRIVATE ${ACSROUTE_WARNINGS})
+    # Results must not depend on the thread count: Eigen's own OpenMP parallelism stays off.
+    target_compile_definitions(${target} PRIVATE EIGEN_DONT_PARALLELIZE)
+  else()
+    add_library(${target} INTERFACE)  # header-only layer
+    set(scope INTERFACE)
+  endif()
+  add_library(acsroute::${layer} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer})
+  target_include_directories(${target} ${scope} $<BUILD_INTERFACE:${stage}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} ${scope} cxx_std_20)
+  if(_below)
+    target_link_libraries(${target} ${scope} ${_below})
+  endif()
+  set(_below ${target})
+endforeach()
+target_link_libraries(acsroute_math INTERFACE Eigen3::Eigen)
+target_link_libraries(acsroute_models PUBLIC fmt::fmt)
+# Ipopt's and NLopt's headers stay inside src/analysis/tuning*.cpp.
+target_link_libraries(acsroute_analysis PRIVATE NLopt::nlopt PkgConfig::IPOPT)
+target_link_libraries(acsroute_io PUBLIC nlohmann_json::nlohmann_json)
+# Parallel batch runs and gain tables (docs/batch.md): GCC's libgomp, part of the toolchain.
+target_link_libraries(acsroute_batch PRIVATE OpenMP::OpenMP_CXX)
+
+# The whole library, as consumers link it (also exported as acsroute::acsroute).
+add_library(acsroute_all INTERFACE)
+target_link_libraries(acsroute_all INTERFACE acsroute_batch)
+set_target_properties(acsroute_all PROPERTIES EXPORT_NAME acsroute)
+add_library(acsroute::acsroute ALIAS acsroute_all)
 
 file(GLOB ACSROUTE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(acsroute ${ACSROUTE_CLI_SOURCES})
 target_compile_options(acsroute PRIVATE ${ACSROUTE_WARNINGS})
-target_link_libraries(acsroute PRIVATE acsroute_core CLI11::CLI11)
+target_link_libraries(acsroute PRIVATE acsroute_all CLI11::CLI11)
 
 if(ACSROUTE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+  acsroute_require_target_files(GTest::gtest GTest::gtest_main)
   include(GoogleTest)
-  file(GLOB ACSROUTE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
+  # One test file per module, in the module's layer folder (tests/<layer>/<module>_test.cpp);
+  # tests/cli/ runs the built executable end to end.
+  file(GLOB_RECURSE ACSROUTE_TEST_SOURCES CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
   add_executable(acsroute_tests ${ACSROUTE_TEST_SOURCES})
   target_compile_options(acsroute_tests PRIVATE ${ACSROUTE_WARNINGS})
-  target_link_libraries(acsroute_tests PRIVATE acsroute_core GTest::gtest GTest::gtest_main)
+  target_include_directories(acsroute_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  # The solver smoke test calls NLopt and Ipopt directly.
+  target_link_libraries(acsroute_tests PRIVATE acsroute_all NLopt::nlopt PkgConfig::IPOPT
+                                               GTest::gtest GTest::gtest_main)
   target_compile_definitions(acsroute_tests PRIVATE
-    ACSROUTE_CLI_PATH="$<TARGET_FILE:acsroute>")
+    ACSROUTE_CLI_PATH="$<TARGET_FILE:acsroute>"
+    ACSROUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_dependencies(acsroute_tests acsroute)
   gtest_discover_tests(acsroute_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
                        DISCOVERY_TIMEOUT 60)
+
+  # Set-up guards (issue 10): the configure-time dependency check on fake modules, and the
+  # install script's package list against what the build really links (Debian only; skips
+  # elsewhere with exit code 77).
+  foreach(guard_case pkg_missing pkg_present target_missing target_present)
+    add_test(NAME DependencyGuard.${guard_case}
+             COMMAND ${CMAKE_COMMAND} -DACSROUTE_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/dependency_guard
+                     -DGUARD_CASE=${guard_case}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/cmake/dependency_guard.cmake)
+  endforeach()
+  add_test(NAME InstallDeps.CoversEveryLinkedLibrary
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/deps/check-link-packages.sh
+                   ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(InstallDeps.CoversEveryLinkedLibrary PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 if(ACSROUTE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
+  acsroute_require_target_files(benchmark::benchmark benchmark::benchmark_main)
   file(GLOB ACSROUTE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   add_executable(acsroute_bench ${ACSROUTE_BENCH_SOURCES})
   target_compile_options(acsroute_bench PRIVATE ${ACSROUTE_WARNINGS})
-  target_link_libraries(acsroute_bench PRIVATE acsroute_core benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(acsroute_bench PRIVATE acsroute_all benchmark::benchmark
+                                               benchmark::benchmark_main)
+  target_compile_definitions(acsroute_bench PRIVATE
+    ACSROUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "acsroute/batch.hpp"
+#include "acsroute/batch/batch.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // times, so it must stay well under 10 us.
 #include <benchmark/benchmark.h>
 
-#include "acsroute/bounds.hpp"
+#include "acsroute/analysis/bounds.hpp"
 
 namespace {
 

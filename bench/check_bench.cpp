@@ -1,8 +1,8 @@
 // Benchmark of the feasibility screen on the paper scenario (issue: acsroute check).
 #include <benchmark/benchmark.h>
 
-#include "acsroute/feasibility.hpp"
-#include "acsroute/scenario.hpp"
+#include "acsroute/analysis/feasibility.hpp"
+#include "acsroute/io/scenario.hpp"
 
 namespace {
 
@@ -15,8 +15,8 @@ void BM_CheckPaperRoute(benchmark::State& state) {
   const acsroute::ReferenceGenerator gen = sc.reference_generator();
   const acsroute::FeasibilityOptions fo;
   for (auto _ : state) {
-    const acsroute::FeasibilityResult r =
-        acsroute::CheckFeasibility(gen, sc.reference_options(), sc.spacecraft, sc.disturbances, fo);
+    const acsroute::FeasibilityResult r = acsroute::CheckFeasibility(
+        gen, sc.reference_options(), sc.mission.spacecraft, sc.mission.disturbances, fo);
     benchmark::DoNotOptimize(r.feasible);
   }
   state.SetItemsProcessed(state.iterations());  // routes per second

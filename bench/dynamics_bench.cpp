@@ -2,11 +2,11 @@
 // plant steps per second on one core.
 #include <benchmark/benchmark.h>
 
-#include "acsroute/disturbances.hpp"
-#include "acsroute/dynamics.hpp"
-#include "acsroute/integrators.hpp"
-#include "acsroute/orbit.hpp"
-#include "acsroute/spacecraft.hpp"
+#include "acsroute/math/integrators.hpp"
+#include "acsroute/models/disturbances.hpp"
+#include "acsroute/models/orbit.hpp"
+#include "acsroute/models/spacecraft.hpp"
+#include "acsroute/simulation/dynamics.hpp"
 
 namespace {
 
@@ -18,7 +18,7 @@ using namespace acsroute;
 void BM_PlantRk4Step(benchmark::State& state) {
   const Spacecraft sc;
   const Eigen::Matrix3d J = sc.J_B, J_inv = J.inverse();
-  const WheelAssembly wheels = WheelAssembly::ThreeAxis(sc.wheels);
+  const WheelAssembly& wheels = sc.wheels;
   const Orbit orbit = Orbit::Circular(3.986004418e14, 6.878e6, 1.7, 0.3, 0.0);
   PlantState x;
   x.w_IB_B = Eigen::Vector3d(1e-3, -2e-3, 1.1e-3);
@@ -49,7 +49,7 @@ BENCHMARK(BM_PlantRk4Step);
 void BM_PlantRk4StepTorqueFree(benchmark::State& state) {
   const Spacecraft sc;
   const Eigen::Matrix3d J = sc.J_B, J_inv = J.inverse();
-  const WheelAssembly wheels = WheelAssembly::ThreeAxis(sc.wheels);
+  const WheelAssembly& wheels = sc.wheels;
   PlantState x;
   x.w_IB_B = Eigen::Vector3d(1e-3, -2e-3, 1.1e-3);
   x.h = WheelVector::Constant(3, 0.01);
@@ -73,7 +73,7 @@ BENCHMARK(BM_PlantRk4StepTorqueFree);
 // Allocation of a commanded torque to a 4-wheel pyramid (done once per control step).
 void BM_WheelAllocatePyramid4(benchmark::State& state) {
   const Spacecraft sc;
-  const WheelAssembly wheels = WheelAssembly::Pyramid4(sc.wheels, 0.6155);
+  const WheelAssembly wheels = WheelAssembly::Pyramid4(Wheels{}, 0.6155);
   const Eigen::Vector3d M(2e-4, -1e-4, 3e-4), w(1e-3, -2e-3, 1.1e-3);
   WheelVector h(4);
   h << 0.01, -0.02, 0.03, 0.0;

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "acsroute/gain_table.hpp"
+#include "acsroute/batch/gain_table.hpp"
 
 namespace {
 

@@ -1,8 +1,8 @@
 // Benchmarks of the reference motion synthesis on the paper scenario (issue: foundation).
 #include <benchmark/benchmark.h>
 
-#include "acsroute/guidance.hpp"
-#include "acsroute/scenario.hpp"
+#include "acsroute/guidance/guidance.hpp"
+#include "acsroute/io/scenario.hpp"
 
 namespace {
 
@@ -16,7 +16,7 @@ const acsroute::Scenario& PaperScenario() {
 void BM_ReferenceEvaluate(benchmark::State& state) {
   const acsroute::Scenario& sc = PaperScenario();
   const acsroute::ReferenceGenerator gen = sc.reference_generator();
-  double p = sc.route->p_begin();
+  double p = sc.mission.route->p_begin();
   for (auto _ : state) {
     benchmark::DoNotOptimize(gen.Evaluate(10.0, p));
   }
@@ -28,7 +28,7 @@ BENCHMARK(BM_ReferenceEvaluate);
 void BM_PDot(benchmark::State& state) {
   const acsroute::Scenario& sc = PaperScenario();
   const acsroute::ReferenceGenerator gen = sc.reference_generator();
-  const double p = sc.route->p_begin();
+  const double p = sc.mission.route->p_begin();
   for (auto _ : state) benchmark::DoNotOptimize(gen.PDot(10.0, p));
   state.SetItemsProcessed(state.iterations());
 }

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "acsroute/feasibility_report.hpp"
-#include "acsroute/report.hpp"
+#include "acsroute/report/feasibility_report.hpp"
+#include "acsroute/report/report.hpp"
 
 namespace {
 
@@ -81,14 +81,14 @@ void BM_FeasibilityReportHtml(benchmark::State& state) {
   acsroute::PipelineResult r;
   r.reference = acsroute::SynthesizeReference(gen, sc.reference_options());
   r.reference_summary = acsroute::Summarize(r.reference);
-  r.check = acsroute::CheckFeasibility(gen, sc.reference_options(), sc.spacecraft, sc.disturbances,
-                                       acsroute::FeasibilityOptions{});
-  r.control = sc.control;
+  r.check = acsroute::CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft,
+                                       sc.mission.disturbances, acsroute::FeasibilityOptions{});
+  r.control = sc.mission.control;
   r.gains_source = "scenario";
-  const acsroute::SimulationModel m{gen, r.reference, sc.spacecraft, sc.disturbances,
-                                    sc.wheel_assembly};
+  const acsroute::SimulationModel m{gen, r.reference, sc.mission.spacecraft,
+                                    sc.mission.disturbances};
   r.simulation =
-      acsroute::Simulate(m, sc.control, sc.simulation,
+      acsroute::Simulate(m, sc.mission.control, sc.simulation,
                          [&](const acsroute::SimulationRow& row) { r.rows.push_back(row); });
   r.verdict = r.check.feasible ? "feasible" : "infeasible";
   std::size_t bytes = 0;

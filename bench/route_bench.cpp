@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "acsroute/route.hpp"
+#include "acsroute/models/route.hpp"
 
 namespace {
 

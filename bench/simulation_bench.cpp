@@ -1,8 +1,8 @@
 // Benchmark of the closed-loop simulation on the paper scenario (issue: acsroute simulate).
 #include <benchmark/benchmark.h>
 
-#include "acsroute/scenario.hpp"
-#include "acsroute/simulation.hpp"
+#include "acsroute/io/scenario.hpp"
+#include "acsroute/simulation/simulation.hpp"
 
 namespace {
 
@@ -14,11 +14,11 @@ void BM_SimulatePaperSpan(benchmark::State& state) {
   const acsroute::ReferenceGenerator gen = sc.reference_generator();
   const acsroute::ReferenceTrajectory ref =
       acsroute::SynthesizeReference(gen, sc.reference_options());
-  const acsroute::SimulationModel model{gen, ref, sc.spacecraft, sc.disturbances,
-                                        sc.wheel_assembly};
+  const acsroute::SimulationModel model{gen, ref, sc.mission.spacecraft, sc.mission.disturbances};
   long steps = 0;
   for (auto _ : state) {
-    const acsroute::SimulationSummary s = acsroute::Simulate(model, sc.control, sc.simulation);
+    const acsroute::SimulationSummary s =
+        acsroute::Simulate(model, sc.mission.control, sc.simulation);
     steps = s.steps;
     benchmark::DoNotOptimize(s.max_displacement);
   }

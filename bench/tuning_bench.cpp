@@ -2,9 +2,9 @@
 // solvers without confirmation.
 #include <benchmark/benchmark.h>
 
-#include "acsroute/pipeline.hpp"
-#include "acsroute/scenario.hpp"
-#include "acsroute/tuning.hpp"
+#include "acsroute/analysis/tuning.hpp"
+#include "acsroute/io/scenario.hpp"
+#include "acsroute/pipeline/pipeline.hpp"
 
 namespace {
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages acsroute needs, skipping those already present.
 # Usage: bash scripts/install-deps.sh   (as root, or with sudo available)
+#        bash scripts/install-deps.sh --list   (print the package list only)
 set -euo pipefail
 # Every package is named here, also those another one happens to pull in today: a bare Debian 12
 # (debootstrap --variant=minbase) has nothing else. scripts/check-fresh-machine.sh proves it there;
@@ -19,6 +20,10 @@ packages=(
   # an independent XML parser (xmllint). The tests skip with a message when these are absent.
   chromium libxml2-utils
 )
+if [ "${1:-}" = "--list" ]; then  # the package list, one per line (tests/deps uses it)
+  printf '%s\n' "${packages[@]}"
+  exit 0
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

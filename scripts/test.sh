@@ -8,6 +8,9 @@ bash scripts/install-deps.sh
 echo "== clang-format check"
 git ls-files -- '*.cpp' '*.hpp' | xargs clang-format --dry-run -Werror
 
+# The report tests must find chromium and xmllint here (installed above), not skip.
+export ACSROUTE_REQUIRE_TOOLS=1
+
 echo "== Release build + tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DACSROUTE_WERROR=ON
 cmake --build build -j2

@@ -10,12 +10,24 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+// A test that needs an external tool (chromium, xmllint) skips without it on a developer's
+// machine, but fails when ACSROUTE_REQUIRE_TOOLS is set (scripts/test.sh sets it): there the
+// install script must have installed the tool, and a skip would hide a set-up bug (issue 10).
+#define ACSROUTE_SKIP_OR_FAIL_WITHOUT_TOOL(message)            \
+  do {                                                         \
+    if (std::getenv("ACSROUTE_REQUIRE_TOOLS") != nullptr) {    \
+      FAIL() << message << " (ACSROUTE_REQUIRE_TOOLS is set)"; \
+    }                                                          \
+    GTEST_SKIP() << message;                                   \
+  } while (false)
 
 namespace acsroute::test_util {
 

@@ -2,10 +2,10 @@
 
 #include <optional>
 
-#include "acsroute/batch.hpp"
-#include "acsroute/batch_report.hpp"
-#include "acsroute/input_error.hpp"
-#include "acsroute/progress.hpp"
+#include "acsroute/batch/batch.hpp"
+#include "acsroute/batch/batch_report.hpp"
+#include "acsroute/io/input_error.hpp"
+#include "acsroute/io/progress.hpp"
 #include "commands.hpp"
 
 namespace acsroute::cli {

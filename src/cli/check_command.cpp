@@ -1,8 +1,8 @@
 #include <fmt/format.h>
 
-#include "acsroute/feasibility.hpp"
-#include "acsroute/feasibility_io.hpp"
-#include "acsroute/scenario.hpp"
+#include "acsroute/analysis/feasibility.hpp"
+#include "acsroute/io/feasibility_io.hpp"
+#include "acsroute/io/scenario.hpp"
 #include "commands.hpp"
 
 namespace acsroute::cli {
@@ -22,8 +22,8 @@ int RunCheck(const CheckOptions& opt) {
   FeasibilityOptions fo;
   fo.sample_interval = opt.sample_interval_s;
   fo.step = std::min(fo.step, opt.sample_interval_s);
-  const FeasibilityResult r =
-      CheckFeasibility(gen, sc.reference_options(), sc.spacecraft, sc.disturbances, fo);
+  const FeasibilityResult r = CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft,
+                                               sc.mission.disturbances, fo);
   if (opt.json)
     fmt::print("{}\n", FeasibilityJson(sc, r).dump(2));
   else

@@ -1,8 +1,8 @@
 #include <fmt/format.h>
 
-#include "acsroute/gain_table.hpp"
-#include "acsroute/progress.hpp"
-#include "acsroute/report.hpp"
+#include "acsroute/batch/gain_table.hpp"
+#include "acsroute/io/progress.hpp"
+#include "acsroute/report/report.hpp"
 #include "commands.hpp"
 
 namespace acsroute::cli {

@@ -3,7 +3,7 @@
 
 #include <exception>
 
-#include "acsroute/input_error.hpp"
+#include "acsroute/io/input_error.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {

@@ -1,7 +1,7 @@
 #include <fmt/format.h>
 
-#include "acsroute/reference_io.hpp"
-#include "acsroute/scenario.hpp"
+#include "acsroute/io/reference_io.hpp"
+#include "acsroute/io/scenario.hpp"
 #include "commands.hpp"
 
 namespace acsroute::cli {

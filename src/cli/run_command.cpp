@@ -2,13 +2,13 @@
 
 #include <filesystem>
 
-#include "acsroute/feasibility_io.hpp"
-#include "acsroute/feasibility_report.hpp"
-#include "acsroute/input_error.hpp"
-#include "acsroute/pipeline.hpp"
-#include "acsroute/pipeline_io.hpp"
-#include "acsroute/report.hpp"
-#include "acsroute/scenario.hpp"
+#include "acsroute/io/feasibility_io.hpp"
+#include "acsroute/io/input_error.hpp"
+#include "acsroute/io/pipeline_io.hpp"
+#include "acsroute/io/scenario.hpp"
+#include "acsroute/pipeline/pipeline.hpp"
+#include "acsroute/report/feasibility_report.hpp"
+#include "acsroute/report/report.hpp"
 #include "commands.hpp"
 
 namespace acsroute::cli {

@@ -2,10 +2,10 @@
 
 #include <optional>
 
-#include "acsroute/input_error.hpp"
-#include "acsroute/scenario.hpp"
-#include "acsroute/simulation.hpp"
-#include "acsroute/simulation_io.hpp"
+#include "acsroute/io/input_error.hpp"
+#include "acsroute/io/scenario.hpp"
+#include "acsroute/io/simulation_io.hpp"
+#include "acsroute/simulation/simulation.hpp"
 #include "commands.hpp"
 
 namespace acsroute::cli {
@@ -18,7 +18,7 @@ void SetupSimulate(CLI::App& app, SimulateOptions& opt) {
 
 int RunSimulate(const SimulateOptions& opt) {
   const Scenario sc = LoadScenario(opt.scenario);
-  if (!sc.control_gains_given)
+  if (!sc.mission.control_gains_given)
     throw InputError::Detail(sc.source, "control",
                              "simulate needs gains: give 'k_a_Nm' and 'k_omega_Nms' (or run "
                              "'acsroute tune' to choose them)");
@@ -29,18 +29,18 @@ int RunSimulate(const SimulateOptions& opt) {
                ref.failure->message);
     return kInfeasible;
   }
-  const SimulationModel model{gen, ref, sc.spacecraft, sc.disturbances, sc.wheel_assembly};
+  const SimulationModel model{gen, ref, sc.mission.spacecraft, sc.mission.disturbances};
   std::optional<SimulationCsvWriter> csv;
-  if (!opt.csv.empty()) csv.emplace(opt.csv, sc.wheel_assembly.size());
+  if (!opt.csv.empty()) csv.emplace(opt.csv, sc.mission.spacecraft.wheels.size());
   const SimulationSummary s =
-      Simulate(model, sc.control, sc.simulation, [&](const SimulationRow& r) {
+      Simulate(model, sc.mission.control, sc.simulation, [&](const SimulationRow& r) {
         if (csv) csv->Write(r);
       });
   if (csv) csv->Finish();
   if (opt.json)
-    fmt::print("{}\n", SimulationSummaryJson(sc, sc.control, s).dump(2));
+    fmt::print("{}\n", SimulationSummaryJson(sc, sc.mission.control, s).dump(2));
   else
-    fmt::print("{}", SimulationSummaryText(sc, sc.control, s));
+    fmt::print("{}", SimulationSummaryText(sc, sc.mission.control, s));
   return s.failure ? kInfeasible : kOk;
 }
 

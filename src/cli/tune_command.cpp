@@ -1,8 +1,8 @@
 #include <fmt/format.h>
 
-#include "acsroute/pipeline.hpp"
-#include "acsroute/pipeline_io.hpp"
-#include "acsroute/scenario.hpp"
+#include "acsroute/io/pipeline_io.hpp"
+#include "acsroute/io/scenario.hpp"
+#include "acsroute/pipeline/pipeline.hpp"
 #include "commands.hpp"
 
 namespace acsroute::cli {

@@ -1,0 +1,26 @@
+#pragma once
+/// @file feasibility_io.hpp
+/// Output of the feasibility screen: JSON (stable keys, units in names; docs/cli.md) and a human
+/// summary. Layer: io.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "acsroute/analysis/feasibility.hpp"
+#include "acsroute/io/scenario.hpp"
+
+namespace acsroute {
+
+/// Keys: scenario, feasible, checks (array of {name, value, limit, unit, margin, passed, hard,
+/// worst_t_s, worst_p, worst_lat_deg, worst_lon_deg}), reasons, curvature_bound_per_m,
+/// max_route_curvature_per_m, max_route_curvature_e1_per_m, omega_max_rad_s,
+/// curvature_agrees_with_torque, max_required_torque_Nm (3, wheel motor torque),
+/// max_rigid_body_torque_Nm (3, the paper's M), max_wheel_momentum_Nms (3),
+/// max_disturbance_torque_Nm (3), deadband_fraction (3), geometry_failure, reference (summary).
+/// Non-finite numbers are written as null.
+nlohmann::json FeasibilityJson(const Scenario& scenario, const FeasibilityResult& result);
+
+/// Human-readable table of the checks and the verdict.
+std::string FeasibilityText(const Scenario& scenario, const FeasibilityResult& result);
+
+}  // namespace acsroute

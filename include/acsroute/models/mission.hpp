@@ -1,0 +1,59 @@
+#pragma once
+/// @file mission.hpp
+/// The mission model: everything physical a run is about (Earth, orbit, satellite with its one
+/// wheel assembly, route, disturbances, controller) and what the imaging requires (span,
+/// geometry limits, pointing and blur targets). Built once by the scenario loader (io) and
+/// immutable afterwards; the per-run data (the reference trajectory and what is computed on
+/// it) lives beside it in pipeline::RunData. Analysis code sees this, never JSON. Layer: models.
+
+#include <cmath>
+#include <memory>
+
+#include "acsroute/models/controller.hpp"
+#include "acsroute/models/disturbances.hpp"
+#include "acsroute/models/earth.hpp"
+#include "acsroute/models/orbit.hpp"
+#include "acsroute/models/route.hpp"
+#include "acsroute/models/spacecraft.hpp"
+
+namespace acsroute {
+
+/// Geometry limits of the imaging (section "limits").
+struct Limits {
+  double max_off_nadir = 45.0 * M_PI / 180.0;  ///< [rad] "max_off_nadir_deg"
+  double min_sin_zeta = std::sqrt(3.0) / 2.0;  ///< [-] "min_sin_zeta"
+};
+
+/// Image-quality requirements (section "targets"), converted once to SI.
+struct Targets {
+  double max_displacement = 15.0;  ///< [m] pointing: ground displacement (the paper's 15 m)
+  /// [m/s] blur: image-velocity error in the focal plane, given directly or as smear in pixels
+  /// (smear_px * pixel_pitch / exposure, exposure = tdi_stages * line_period).
+  double max_image_velocity_error = 1e-3;
+  double required_margin = 0.0;  ///< [-] the bounds must meet target / (1 + margin)
+  bool given = false;            ///< the section was present
+};
+
+/// Imaging span and sampling (section "imaging").
+struct Imaging {
+  double start = 0.0;            ///< [s] "start_s", from the epoch
+  double duration = NAN;         ///< [s] "duration_s"; NaN (key absent): until the route ends
+  double sample_interval = 0.1;  ///< [s] "sample_interval_s"
+  double step = 0.1;             ///< [s] "step_s", RK4 step of the p-equation
+};
+
+/// The mission model (see the file comment). Copyable; the route is shared and immutable.
+struct MissionModel {
+  EarthModel earth;
+  Orbit orbit = Orbit::Circular(3.986004418e14, 7.0e6, 0.0, 0.0, 0.0);
+  Spacecraft spacecraft;  ///< inertia, camera, the wheel assembly, initial momentum
+  std::shared_ptr<const Route> route;
+  Imaging imaging;
+  Limits limits;
+  DisturbanceModel disturbances;     ///< the only switch of each disturbance (plant and screens)
+  Targets targets;                   ///< pointing and blur requirements
+  ControllerOptions control;         ///< law (7): gains (given or designed) and implementation
+  bool control_gains_given = false;  ///< k_a_Nm and k_omega_Nms were given in the scenario
+};
+
+}  // namespace acsroute

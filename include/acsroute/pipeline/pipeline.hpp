@@ -1,0 +1,62 @@
+#pragma once
+/// @file pipeline.hpp
+/// The whole analysis of one scenario: reference -> feasibility screen -> gain design (when the
+/// scenario gives no gains, or always when asked) -> closed-loop confirmation. Used by
+/// `acsroute tune`, `run`, `batch` and `gains`. Layer: simulation (it drives analysis and
+/// simulation; io and cli sit above it).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "acsroute/analysis/feasibility.hpp"
+#include "acsroute/analysis/tuning.hpp"
+#include "acsroute/guidance/guidance.hpp"
+#include "acsroute/pipeline/scenario.hpp"
+#include "acsroute/simulation/simulation.hpp"
+
+namespace acsroute {
+
+/// One row of the predicted-vs-simulated table.
+struct ConfirmationRow {
+  std::string quantity;  ///< "max_displacement_m", "max_image_velocity_error_along_m_s", ...
+  double predicted = 0.0;
+  double simulated = 0.0;
+  double ratio = 0.0;     ///< simulated / predicted (0 if predicted is 0)
+  bool exceeded = false;  ///< simulated > predicted
+  std::string note;       ///< when exceeded: which model gap was active (saturation, ...)
+};
+
+struct PipelineOptions {
+  bool tune = true;                   ///< design gains when the scenario gives none
+  bool force_tune = false;            ///< design gains even when the scenario gives them
+  bool confirm = true;                ///< run the closed-loop simulation
+  bool keep_series = false;           ///< keep the simulation rows (for reports and plots)
+  std::optional<std::string> solver;  ///< overrides the scenario's tuning.solver
+};
+
+struct PipelineResult {
+  ReferenceTrajectory reference;
+  ReferenceSummary reference_summary;
+  FeasibilityResult check;
+  std::optional<TuningResult> tuning;  ///< when gains were designed
+  /// The analytic prediction at the gains used (tuned or the scenario's); absent without a
+  /// reference.
+  std::optional<Prediction> predicted;
+  std::optional<TuningProblem> problem;  ///< the design problem (envelope, sensitivities)
+  ControllerOptions control;             ///< gains used for the confirmation
+  std::string gains_source;              ///< "scenario" or "tuned"
+  std::optional<SimulationSummary> simulation;
+  std::vector<SimulationRow> rows;  ///< when keep_series
+  std::vector<ConfirmationRow> confirmation;
+  /// "feasible", "infeasible" (a hard check or the targets fail) or "geometry" (no reference).
+  std::string verdict;
+  std::vector<std::string> reasons;  ///< sentences explaining a non-feasible verdict
+  double timing_check_s = 0, timing_tune_s = 0, timing_simulate_s = 0;
+};
+
+/// Runs the pipeline. Input errors have been caught by LoadScenario; solver failures are
+/// reported in the result, not thrown.
+PipelineResult RunPipeline(const Scenario& scenario, const PipelineOptions& options);
+
+}  // namespace acsroute

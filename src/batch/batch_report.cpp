@@ -1,0 +1,112 @@
+#include "acsroute/batch/batch_report.hpp"
+
+#include <fmt/format.h>
+
+namespace acsroute {
+
+namespace {
+
+// Feasible with less than this margin on some hard check: shown amber, "marginal".
+constexpr double kMarginalMargin = 0.05;
+
+std::string Num(const std::optional<double>& v, const char* unit = "") {
+  return v ? FormatQuantity(*v, unit) : "-";
+}
+
+std::string Percent(const std::optional<double>& v) {
+  return v ? FormatNumber(100.0 * *v, 3) + " %" : "-";
+}
+
+ReportStatus RowStatus(const BatchRow& r) {
+  if (r.verdict != "feasible") return ReportStatus::kFail;
+  if (r.min_hard_margin && *r.min_hard_margin < kMarginalMargin) return ReportStatus::kWarn;
+  return ReportStatus::kOk;
+}
+
+}  // namespace
+
+ReportDocument BuildBatchReport(const BatchOutcome& o, const BatchReportInfo& info) {
+  ReportDocument doc;
+  doc.title = "Batch feasibility report";
+  doc.subtitle =
+      info.base.empty() ? info.routes : fmt::format("{} over {}", info.routes, info.base);
+  std::size_t marginal = 0;
+  for (const BatchRow& r : o.rows)
+    if (RowStatus(r) == ReportStatus::kWarn) ++marginal;
+  doc.verdict = fmt::format(
+      "{} candidates: {} feasible ({} marginal, hard-check margin below {} %), {} infeasible, {} "
+      "geometry failures, {} errors.",
+      o.rows.size(), o.feasible, marginal, FormatNumber(100 * kMarginalMargin), o.infeasible,
+      o.geometry, o.errors);
+  // The batch ran: errors are red, anything short of comfortably feasible amber.
+  if (o.errors > 0)
+    doc.verdict_status = ReportStatus::kFail;
+  else if (o.infeasible + o.geometry + marginal > 0)
+    doc.verdict_status = ReportStatus::kWarn;
+  else
+    doc.verdict_status = o.rows.empty() ? ReportStatus::kNone : ReportStatus::kOk;
+
+  ReportSection summary{"summary", "Summary", {}};
+  ReportKeyValues kv;
+  kv.items = {{"route set", info.routes},
+              {"base scenario", info.base.empty() ? "none (full scenarios)" : info.base},
+              {"shard", fmt::format("{}/{}", info.shard.index, info.shard.count)},
+              {"candidates", std::to_string(o.rows.size())},
+              {"computed in this run", std::to_string(o.computed)},
+              {"taken from results.jsonl (--resume)", std::to_string(o.resumed)},
+              {"feasible", std::to_string(o.feasible)},
+              {"infeasible", std::to_string(o.infeasible)},
+              {"geometry failures", std::to_string(o.geometry)},
+              {"errors", std::to_string(o.errors)}};
+  summary.blocks.emplace_back(std::move(kv));
+  summary.blocks.emplace_back(ReportParagraph{
+      "Margins are those of the feasibility screen's hard checks (docs/feasibility.md): limit / "
+      "value - 1 for upper limits (torque, momentum, off-nadir), value / limit - 1 for lower "
+      "limits (sin zeta); negative is violated. The binding check is the one with the smallest "
+      "margin. Predicted values are the analytic bounds at the gains (docs/tuning.md), simulated "
+      "values the closed-loop confirmation (docs/simulation.md).",
+      ReportStatus::kNone});
+  doc.sections.push_back(std::move(summary));
+
+  ReportSection cands{"candidates", "Candidates", {}};
+  ReportTable t;
+  t.caption = "One row per candidate, sorted by verdict, then margin (largest first), then id.";
+  t.header = {"id",
+              "verdict",
+              "min margin",
+              "binding check",
+              "gains",
+              "k_a",
+              "k_omega",
+              "displacement predicted",
+              "displacement simulated",
+              "dV along simulated",
+              "dV cross simulated",
+              "reasons / error"};
+  for (const BatchRow& r : o.rows) {
+    std::string why = r.error;
+    for (const std::string& s : r.reasons) why += (why.empty() ? "" : "; ") + s;
+    t.rows.push_back({r.id, r.verdict, Percent(r.min_hard_margin),
+                      r.binding_check.empty() ? "-" : r.binding_check,
+                      r.gains_source.empty() ? "-" : r.gains_source, Num(r.k_a, "N m"),
+                      Num(r.k_omega, "N m s"), Num(r.predicted_max_displacement, "m"),
+                      Num(r.max_displacement, "m"), Num(r.max_dV_along, "m/s"),
+                      Num(r.max_dV_cross, "m/s"), why.empty() ? "-" : why});
+    t.row_status.push_back(RowStatus(r));
+  }
+  cands.blocks.emplace_back(std::move(t));
+  doc.sections.push_back(std::move(cands));
+  doc.footer =
+      "acsroute 0.1.0, acsroute batch; results.jsonl and summary.csv hold the same rows "
+      "with full precision";
+  return doc;
+}
+
+void WriteBatchReport(const BatchOutcome& outcome, const BatchReportInfo& info,
+                      const std::filesystem::path& dir) {
+  const ReportDocument doc = BuildBatchReport(outcome, info);
+  WriteHtmlReport(doc, dir / "batch-report.html");
+  WriteMarkdownReport(doc, dir / "batch-report.md");
+}
+
+}  // namespace acsroute

@@ -1,0 +1,95 @@
+#include "acsroute/io/feasibility_io.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "acsroute/io/json_number.hpp"
+
+namespace acsroute {
+namespace {
+using detail::JsonNumber;
+using detail::JsonVector;
+
+constexpr double kDeg = 180.0 / M_PI;
+
+}  // namespace
+
+nlohmann::json FeasibilityJson(const Scenario& sc, const FeasibilityResult& r) {
+  nlohmann::json j;
+  j["scenario"] = sc.name;
+  j["feasible"] = r.feasible;
+  nlohmann::json checks = nlohmann::json::array();
+  for (const Check& c : r.checks) {
+    const Geodetic g = CartesianToGeodetic(sc.mission.earth.ellipsoid, c.worst_p_EoT_E);
+    const bool have_point = c.worst_p_EoT_E.norm() > 0;
+    checks.push_back({{"name", c.name},
+                      {"value", JsonNumber(c.value)},
+                      {"limit", JsonNumber(c.limit)},
+                      {"unit", c.unit},
+                      {"margin", c.margin ? JsonNumber(*c.margin) : nlohmann::json()},
+                      {"passed", c.passed},
+                      {"hard", c.hard},
+                      {"worst_t_s", JsonNumber(c.worst_t)},
+                      {"worst_p", JsonNumber(c.worst_p)},
+                      {"worst_lat_deg", have_point ? JsonNumber(g.lat * kDeg) : nlohmann::json()},
+                      {"worst_lon_deg", have_point ? JsonNumber(g.lon * kDeg) : nlohmann::json()}});
+  }
+  j["checks"] = checks;
+  j["reasons"] = r.reasons;
+  j["curvature_bound_per_m"] = JsonNumber(r.curvature_bound);
+  j["max_route_curvature_per_m"] = JsonNumber(r.max_route_curvature);
+  j["max_route_curvature_e1_per_m"] = JsonNumber(r.max_route_curvature_e1);
+  j["omega_max_rad_s"] = JsonNumber(r.omega_max);
+  j["curvature_agrees_with_torque"] = r.curvature_agrees_with_torque;
+  j["max_required_torque_Nm"] = JsonVector(r.max_wheel_torque);
+  j["max_rigid_body_torque_Nm"] = JsonVector(r.max_rigid_body_torque_B);
+  j["max_wheel_momentum_Nms"] = JsonVector(r.max_wheel_momentum);
+  j["max_disturbance_torque_Nm"] = JsonVector(r.max_disturbance_B);
+  j["deadband_fraction"] = JsonVector(r.deadband_fraction);
+  if (r.geometry_failure)
+    j["geometry_failure"] = {{"kind", GeometryFailureName(r.geometry_failure->kind)},
+                             {"t_s", JsonNumber(r.geometry_failure->t)},
+                             {"p", JsonNumber(r.geometry_failure->p)},
+                             {"message", r.geometry_failure->message}};
+  else
+    j["geometry_failure"] = nullptr;
+  j["reference"] = {
+      {"duration_s", JsonNumber(r.reference.duration)},
+      {"samples", r.reference.samples},
+      {"max_reference_rate_rad_s", JsonNumber(r.reference.max_reference_rate)},
+      {"max_reference_acceleration_rad_s2", JsonNumber(r.reference.max_reference_acceleration)},
+      {"max_off_nadir_deg", JsonNumber(r.reference.max_off_nadir * kDeg)},
+      {"min_sin_zeta", JsonNumber(r.reference.min_sin_zeta)}};
+  return j;
+}
+
+std::string FeasibilityText(const Scenario& sc, const FeasibilityResult& r) {
+  std::string out =
+      fmt::format("scenario  {}\nroute     {}\n", sc.name, sc.mission.route->Describe());
+  out += fmt::format("{:<13} {:>12} {:>12} {:<6} {:>10}  {:<4} {:>9}\n", "check", "value", "limit",
+                     "unit", "margin", "ok", "worst t/s");
+  for (const Check& c : r.checks) {
+    const std::string margin =
+        c.margin ? fmt::format("{:+.1f}%", 100 * *c.margin) : std::string("-");
+    out += fmt::format("{:<13} {:>12.4g} {:>12.4g} {:<6} {:>10}  {:<4} {:>9.1f}{}\n", c.name,
+                       c.value, c.limit, c.unit, margin, c.passed ? "yes" : "NO", c.worst_t,
+                       c.hard ? "" : "  (estimate)");
+  }
+  out += fmt::format(
+      "omega_max {:.4g} rad/s; bound (12) {:.3e} 1/m (radius >= {:.0f} km); max route curvature "
+      "{:.3e} 1/m; curvature screen {} the torque check\n",
+      r.omega_max, r.curvature_bound, r.curvature_bound > 0 ? 1e-3 / r.curvature_bound : INFINITY,
+      r.max_route_curvature, r.curvature_agrees_with_torque ? "agrees with" : "DISAGREES with");
+  std::string deadband;
+  for (Eigen::Index j = 0; j < r.deadband_fraction.size(); ++j)
+    deadband += fmt::format("{}{} {:.1f}%", j ? ", " : "",
+                            WheelName(sc.mission.spacecraft.wheels, static_cast<int>(j)),
+                            100 * r.deadband_fraction[j]);
+  out += fmt::format("deadband  fraction of the span below the min torque: {}\n", deadband);
+  out += fmt::format("verdict   {}\n", r.feasible ? "FEASIBLE" : "INFEASIBLE");
+  for (const std::string& s : r.reasons) out += fmt::format("  - {}\n", s);
+  return out;
+}
+
+}  // namespace acsroute

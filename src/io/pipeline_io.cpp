@@ -1,0 +1,191 @@
+// JSON and text output of the pipeline.
+#include "acsroute/io/pipeline_io.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "acsroute/io/feasibility_io.hpp"
+#include "acsroute/io/json_number.hpp"
+
+namespace acsroute {
+namespace {
+
+using nlohmann::json;
+
+// Non-finite numbers become null, as in every other output (json_number.hpp).
+json Num(double v) { return detail::JsonNumber(v); }
+json Vec(const Eigen::Vector3d& v) { return detail::JsonVector(v); }
+
+}  // namespace
+
+json PredictionJson(const Prediction& p) {
+  json j;
+  j["k_a_Nm"] = Num(p.k_a);
+  j["k_omega_Nms"] = Num(p.k_omega);
+  j["max_displacement_m"] = Num(p.max_displacement);
+  j["max_image_velocity_error_along_m_s"] = Num(p.max_dV_along);
+  j["max_image_velocity_error_cross_m_s"] = Num(p.max_dV_cross);
+  j["max_attitude_error_rad"] = Num(p.max_attitude_error);
+  j["max_rate_error_rad_s"] = Num(p.max_rate_error);
+  j["max_displacement_paper_m"] = Num(p.max_displacement_paper);
+  j["max_image_velocity_error_along_paper_m_s"] = Num(p.max_dV_along_paper);
+  j["max_image_velocity_error_cross_paper_m_s"] = Num(p.max_dV_cross_paper);
+  json wn = json::array(), z = json::array(), reg = json::array(), a = json::array(),
+       w = json::array(), ap = json::array(), wp = json::array();
+  for (const AxisBounds& b : p.axes) {
+    wn.push_back(Num(b.w_n));
+    z.push_back(Num(b.zeta));
+    reg.push_back(ToString(b.regime));
+    a.push_back(Num(b.attitude_tight));
+    w.push_back(Num(b.rate_tight));
+    ap.push_back(Num(b.attitude_paper));
+    wp.push_back(Num(b.rate_paper));
+  }
+  j["natural_frequency_rad_s"] = wn;
+  j["damping_ratio"] = z;
+  j["damping_regime"] = reg;
+  j["attitude_error_bound_rad"] = a;
+  j["rate_error_bound_rad_s"] = w;
+  j["attitude_error_bound_paper_rad"] = ap;
+  j["rate_error_bound_paper_rad_s"] = wp;
+  j["torque_bound_Nm"] = Vec(p.torque);
+  j["bandwidth_rad_s"] = Num(p.bandwidth);
+  return j;
+}
+
+json TuningJson(const TuningResult& t, bool timing) {
+  json j;
+  j["feasible"] = t.feasible;
+  j["k_a_Nm"] = Num(t.k_a);
+  j["k_omega_Nms"] = Num(t.k_omega);
+  j["binding_constraint"] = t.binding.empty() ? "" : t.binding.front();
+  j["binding_constraints"] = t.binding;
+  json s = json::array();
+  for (const SolverResult& r : t.solvers) {
+    json o = {{"solver", r.solver},
+              {"success", r.success},
+              {"k_a_Nm", Num(r.k_a)},
+              {"k_omega_Nms", Num(r.k_omega)},
+              {"objective", Num(r.objective)},
+              {"status", r.status},
+              {"iterations", r.iterations},
+              {"max_violation", Num(r.max_violation)}};
+    if (timing) o["time_s"] = Num(r.time_s);
+    s.push_back(o);
+  }
+  j["solvers"] = s;
+  j["solvers_agree"] = t.solvers_agree;
+  j["agreement"] = t.agreement;
+  j["verdict"] = t.verdict;
+  if (t.best_displacement || t.best_dV) {
+    j["best_achievable"] = {
+        {"max_displacement_m", t.best_displacement ? Num(*t.best_displacement) : json(nullptr)},
+        {"max_image_velocity_error_m_s", t.best_dV ? Num(*t.best_dV) : json(nullptr)},
+        {"displacement_limited_by", t.best_displacement_binding},
+        {"blur_limited_by", t.best_dV_binding}};
+  } else {
+    j["best_achievable"] = nullptr;
+  }
+  return j;
+}
+
+json PipelineResultJson(const Scenario& sc, const PipelineResult& r, bool timing) {
+  json j;
+  j["scenario"] = sc.name;
+  j["verdict"] = r.verdict;
+  j["feasible"] = r.verdict == "feasible";
+  j["reasons"] = r.reasons;
+  j["gains_source"] = r.gains_source;
+  j["k_a_Nm"] = Num(r.control.k_a);
+  j["k_omega_Nms"] = Num(r.control.k_omega);
+  j["tuning"] = r.tuning ? TuningJson(*r.tuning, timing) : json(nullptr);
+  j["binding_constraint"] = r.tuning && !r.tuning->binding.empty() ? r.tuning->binding.front() : "";
+  j["solvers"] = r.tuning ? j["tuning"]["solvers"] : json::array();
+  j["predicted"] = r.predicted ? PredictionJson(*r.predicted) : json(nullptr);
+  if (r.simulation) {
+    const SimulationSummary& s = *r.simulation;
+    j["simulated"] = {{"max_displacement_m", Num(s.max_displacement)},
+                      {"max_image_velocity_error_along_m_s", Num(s.max_dV_along)},
+                      {"max_image_velocity_error_cross_m_s", Num(s.max_dV_cross)},
+                      {"max_attitude_error_rad", Num(s.max_attitude_error_angle)},
+                      {"max_rate_error_rad_s", Num(s.max_rate_error_norm)},
+                      {"attitude_error_by_axis_rad", Vec(s.max_attitude_error_B)},
+                      {"rate_error_by_axis_rad_s", Vec(s.max_rate_error_B)},
+                      {"saturated_fraction", Num(s.saturated_fraction)},
+                      {"deadband_fraction", Num(s.deadband_fraction)},
+                      {"momentum_saturated_fraction", Num(s.momentum_saturated_fraction)},
+                      {"failure", s.failure ? json(*s.failure) : json(nullptr)}};
+  } else {
+    j["simulated"] = nullptr;
+  }
+  json c = json::array();
+  for (const ConfirmationRow& row : r.confirmation)
+    c.push_back({{"quantity", row.quantity},
+                 {"predicted", Num(row.predicted)},
+                 {"simulated", Num(row.simulated)},
+                 {"ratio", Num(row.ratio)},
+                 {"exceeded", row.exceeded},
+                 {"note", row.note}});
+  j["confirmation"] = c;
+  if (r.problem) {
+    const TuningProblem& p = *r.problem;
+    j["disturbance_envelope"] = {{"environment_Nm", Vec(p.envelope_environment)},
+                                 {"inertia_error_Nm", Vec(p.envelope_inertia_error)},
+                                 {"zoh_Nm", Vec(p.envelope_zoh)},
+                                 {"safety_factor", Num(p.options.safety_factor)},
+                                 {"M_max_Nm", Vec(p.M_max)},
+                                 {"feedforward_torque_Nm", Vec(p.feedforward_torque)}};
+  } else {
+    j["disturbance_envelope"] = nullptr;
+  }
+  j["targets"] = {
+      {"max_displacement_m", Num(sc.mission.targets.max_displacement)},
+      {"max_image_velocity_error_m_s", Num(sc.mission.targets.max_image_velocity_error)},
+      {"required_margin", Num(sc.mission.targets.required_margin)}};
+  j["check"] = FeasibilityJson(sc, r.check);
+  if (timing)
+    j["timing_s"] = {{"check", Num(r.timing_check_s)},
+                     {"tune", Num(r.timing_tune_s)},
+                     {"simulate", Num(r.timing_simulate_s)}};
+  return j;
+}
+
+std::string TuneText(const Scenario& sc, const PipelineResult& r) {
+  std::string out = fmt::format("scenario {}: {}\n", sc.name, r.verdict);
+  if (r.tuning) {
+    const TuningResult& t = *r.tuning;
+    out += fmt::format("gains: k_a = {:.5g} N m, k_omega = {:.5g} N m s ({})\n", t.k_a, t.k_omega,
+                       t.verdict);
+    for (const SolverResult& s : t.solvers)
+      out += fmt::format(
+          "  {:6s} {:8s} k_a {:.6g} N m, k_omega {:.6g} N m s, objective {:.8f}, "
+          "{} iterations, {:.1f} ms: {}\n",
+          s.solver, s.success ? "ok" : "FAILED", s.k_a, s.k_omega, s.objective, s.iterations,
+          1e3 * s.time_s, s.status);
+    out += fmt::format("  {}\n", t.agreement);
+  } else {
+    out += fmt::format("gains ({}): k_a = {:.5g} N m, k_omega = {:.5g} N m s\n", r.gains_source,
+                       r.control.k_a, r.control.k_omega);
+  }
+  if (r.predicted) {
+    const Prediction& p = *r.predicted;
+    for (int i = 0; i < 3; ++i)
+      out += fmt::format(
+          "  axis {}: w_n {:.4g} rad/s, zeta {:.4g} ({}), |a| <= {:.4g} rad, "
+          "|w| <= {:.4g} rad/s\n",
+          "xyz"[i], p.axes[i].w_n, p.axes[i].zeta, ToString(p.axes[i].regime),
+          p.axes[i].attitude_tight, p.axes[i].rate_tight);
+  }
+  if (!r.confirmation.empty()) {
+    out += fmt::format("  {:<38s} {:>12s} {:>12s} {:>7s}\n", "quantity", "predicted", "simulated",
+                       "ratio");
+    for (const ConfirmationRow& c : r.confirmation)
+      out += fmt::format("  {:<38s} {:>12.4g} {:>12.4g} {:>7.3f}{}\n", c.quantity, c.predicted,
+                         c.simulated, c.ratio, c.exceeded ? "  EXCEEDS BOUND: " + c.note : "");
+  }
+  for (const std::string& s : r.reasons) out += fmt::format("  - {}\n", s);
+  return out;
+}
+
+}  // namespace acsroute

@@ -1,0 +1,950 @@
+#include "acsroute/io/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "acsroute/io/geojson.hpp"
+#include "acsroute/io/input_error.hpp"
+
+namespace acsroute {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---------------------------------------------------------------------------------------------
+// JSON text: syntax errors with line/column, duplicate keys.
+
+// Line and column (1-based) of the byte at index `pos` of `text`. The column counts UTF-8 code
+// points, as editors do, not bytes.
+std::pair<std::size_t, std::size_t> LineColumn(const std::string& text, std::size_t pos) {
+  pos = std::min(pos, text.size());
+  std::size_t line = 1, column = 1;
+  // A UTF-8 byte-order mark (which the parser skips) is not a column.
+  const std::size_t first = text.rfind("\xEF\xBB\xBF", 0) == 0 ? std::min<std::size_t>(3, pos) : 0;
+  for (std::size_t i = first; i < pos; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else if ((c & 0xC0) != 0x80) {  // not a UTF-8 continuation byte
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+// nlohmann's message without its "[json.exception.parse_error.101] parse error at line L,
+// column C: " prefix (we print our own position).
+std::string ParseErrorDetail(const std::string& what) {
+  std::string s = what;
+  if (const auto bracket = s.find("] "); s.rfind("[json.exception.", 0) == 0 && bracket != s.npos)
+    s = s.substr(bracket + 2);
+  if (s.rfind("parse error", 0) == 0) {
+    if (const auto colon = s.find(": "); colon != s.npos) s = s.substr(colon + 2);
+  }
+  return s;
+}
+
+// Tracks where the parser is (for the path in a duplicate-key message) and the keys seen in
+// every open object.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        stack_.emplace_back().is_array = false;
+        break;
+      case json::parse_event_t::array_start:
+        stack_.emplace_back().is_array = true;
+        break;
+      case json::parse_event_t::key: {
+        Frame& top = stack_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second)
+          throw InputError::Detail(file_, PathOfTop(), fmt::format("duplicate key '{}'", top.key));
+        break;
+      }
+      case json::parse_event_t::value:
+        ChildDone();
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        stack_.pop_back();
+        ChildDone();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool is_array = false;
+    std::size_t index = 0;  // arrays: index of the element being read
+    std::string key;        // objects: key of the member being read
+    std::set<std::string> keys;
+  };
+
+  void ChildDone() {
+    if (!stack_.empty() && stack_.back().is_array) ++stack_.back().index;
+  }
+  // JSON path of the innermost open container.
+  std::string PathOfTop() const {
+    std::string path;
+    for (std::size_t i = 0; i + 1 < stack_.size(); ++i) {
+      const Frame& f = stack_[i];
+      if (f.is_array)
+        path += fmt::format("[{}]", f.index);
+      else
+        path += (path.empty() ? "" : ".") + f.key;
+    }
+    return path;
+  }
+
+  const std::string& file_;
+  std::vector<Frame> stack_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Typed access to a validated section.
+
+std::string Join(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+std::string Index(const std::string& path, std::size_t i) { return fmt::format("{}[{}]", path, i); }
+
+std::string Num(double v) { return fmt::format("{}", v); }
+
+// Optimal string alignment distance (Levenshtein plus adjacent transpositions), case-folded.
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  auto lower = [](char c) {
+    return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  };
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
+          lower(a[i - 2]) == lower(b[j - 1]))
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[n][m];
+}
+
+// The candidate closest to `word`, if it is close enough to be a plausible typo.
+std::optional<std::string> ClosestMatch(std::string_view word,
+                                        const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& c : candidates) {
+    const std::size_t d = EditDistance(word, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  if (best && best_d <= std::max<std::size_t>(2, word.size() / 3)) return best;
+  return std::nullopt;
+}
+
+std::string JoinQuoted(const std::vector<std::string>& items, std::string_view quote) {
+  std::string s;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) s += ", ";
+    s += fmt::format("{}{}{}", quote, items[i], quote);
+  }
+  return s;
+}
+
+// A set of admissible values for a number, printed as in "expected a number > 0".
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_closed = true, hi_closed = true;
+
+  static Range Any() { return {}; }
+  static Range Above(double lo) { return {lo, kInf, false, true}; }
+  static Range AtLeast(double lo) { return {lo, kInf, true, true}; }
+  static Range Closed(double lo, double hi) { return {lo, hi, true, true}; }
+  static Range Open(double lo, double hi) { return {lo, hi, false, false}; }
+  static Range ClosedOpen(double lo, double hi) { return {lo, hi, true, false}; }
+  static Range OpenClosed(double lo, double hi) { return {lo, hi, false, true}; }
+
+  bool Contains(double v) const {
+    return (lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi);
+  }
+  std::string Describe() const {
+    if (lo == -kInf && hi == kInf) return "a number";
+    if (hi == kInf) return fmt::format("a number {} {}", lo_closed ? ">=" : ">", Num(lo));
+    if (lo == -kInf) return fmt::format("a number {} {}", hi_closed ? "<=" : "<", Num(hi));
+    return fmt::format("a number in {}{}, {}{}", lo_closed ? "[" : "(", Num(lo), Num(hi),
+                       hi_closed ? "]" : ")");
+  }
+};
+
+// Reads one JSON number at `path`: type, finiteness, range.
+double ReadNumber(const json& v, const std::string& file, const std::string& path,
+                  const Range& range) {
+  if (!v.is_number()) throw InputError(file, path, "a number", DescribeJsonValue(v));
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) throw InputError(file, path, "a finite number", Num(x));
+  if (!range.Contains(x)) throw InputError(file, path, range.Describe(), Num(x));
+  return x;
+}
+
+// Reads an array of exactly n finite numbers.
+std::vector<double> ReadNumbers(const json& v, const std::string& file, const std::string& path,
+                                std::size_t n, std::string_view what) {
+  const std::string expected = fmt::format("{} (an array of {} numbers)", what, n);
+  if (!v.is_array()) throw InputError(file, path, expected, DescribeJsonValue(v));
+  if (v.size() != n)
+    throw InputError(file, path, expected, fmt::format("an array of {} elements", v.size()));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n; ++i)
+    out.push_back(ReadNumber(v[i], file, Index(path, i), Range::Any()));
+  return out;
+}
+
+// A 3x3 matrix written as three rows of three numbers.
+Eigen::Matrix3d ReadMatrix3(const json& v, const std::string& file, const std::string& path) {
+  const std::string expected = "a 3x3 matrix (an array of 3 rows of 3 numbers)";
+  if (!v.is_array()) throw InputError(file, path, expected, DescribeJsonValue(v));
+  if (v.size() != 3)
+    throw InputError(file, path, expected, fmt::format("an array of {} elements", v.size()));
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i) {
+    const auto row = ReadNumbers(v[i], file, Index(path, i), 3, "a matrix row");
+    for (int j = 0; j < 3; ++j) m(i, j) = row[j];
+  }
+  return m;
+}
+
+// One JSON object of the scenario with its path; every accessor names the key in its errors.
+class Section {
+ public:
+  Section(const json& j, std::string path, const std::string& file)
+      : j_(j), path_(std::move(path)), file_(file) {
+    if (!j_.is_object()) throw InputError(file_, path_, "an object", DescribeJsonValue(j_));
+  }
+
+  const std::string& path() const { return path_; }
+  std::string PathOf(std::string_view key) const { return Join(path_, key); }
+  const std::string& file() const { return file_; }
+
+  /// Rejects any key not in `allowed` (with a did-you-mean suggestion).
+  void AllowOnly(const std::vector<std::string>& allowed) const {
+    for (const auto& [key, value] : j_.items()) {
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      if (const auto guess = ClosestMatch(key, allowed))
+        throw InputError::Detail(file_, path_,
+                                 fmt::format("unknown key '{}' (did you mean '{}'?)", key, *guess));
+      throw InputError::Detail(
+          file_, path_,
+          fmt::format("unknown key '{}' (valid keys: {})", key, JoinQuoted(allowed, "'")));
+    }
+  }
+  /// After AllowOnly with the union of all variants: rejects keys of other variants, saying
+  /// which variant is in force (`context`, e.g. "\"type\": \"circular\"").
+  void AllowOnlyFor(const std::vector<std::string>& allowed, std::string_view context) const {
+    for (const auto& [key, value] : j_.items()) {
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      throw InputError::Detail(file_, path_,
+                               fmt::format("key '{}' does not apply to {} (valid keys: {})", key,
+                                           context, JoinQuoted(allowed, "'")));
+    }
+  }
+
+  bool Has(std::string_view key) const { return j_.contains(key); }
+  const json& Get(std::string_view key) const {
+    if (!Has(key))
+      throw InputError(file_, path_, fmt::format("key '{}' (required)", key), "nothing");
+    return j_.at(key);
+  }
+
+  double Number(std::string_view key, const Range& range) const {
+    return ReadNumber(Get(key), file_, PathOf(key), range);
+  }
+  double Number(std::string_view key, const Range& range, double fallback) const {
+    return Has(key) ? Number(key, range) : fallback;
+  }
+  std::optional<double> OptionalNumber(std::string_view key, const Range& range) const {
+    if (!Has(key)) return std::nullopt;
+    return Number(key, range);
+  }
+  double Degrees(std::string_view key, const Range& range_deg) const {
+    return Number(key, range_deg) * kDeg;
+  }
+  double Degrees(std::string_view key, const Range& range_deg, double fallback_deg) const {
+    return Number(key, range_deg, fallback_deg) * kDeg;
+  }
+
+  bool Bool(std::string_view key, bool fallback) const {
+    if (!Has(key)) return fallback;
+    const json& v = Get(key);
+    if (!v.is_boolean())
+      throw InputError(file_, PathOf(key), "true or false", DescribeJsonValue(v));
+    return v.get<bool>();
+  }
+
+  std::string String(std::string_view key) const {
+    const json& v = Get(key);
+    if (!v.is_string()) throw InputError(file_, PathOf(key), "a string", DescribeJsonValue(v));
+    return v.get<std::string>();
+  }
+  std::string String(std::string_view key, const std::string& fallback) const {
+    return Has(key) ? String(key) : fallback;
+  }
+  /// One of `choices`; required when `fallback` is empty.
+  std::string Choice(std::string_view key, const std::vector<std::string>& choices,
+                     const std::optional<std::string>& fallback = std::nullopt) const {
+    if (!Has(key) && fallback) return *fallback;
+    const std::string s = String(key);
+    if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
+    std::string found = fmt::format("\"{}\"", s);
+    if (const auto guess = ClosestMatch(s, choices))
+      found += fmt::format(" (did you mean \"{}\"?)", *guess);
+    throw InputError(file_, PathOf(key), fmt::format("one of {}", JoinQuoted(choices, "\"")),
+                     found);
+  }
+
+  Section Child(std::string_view key) const { return Section(Get(key), PathOf(key), file_); }
+  std::optional<Section> OptionalChild(std::string_view key) const {
+    if (!Has(key)) return std::nullopt;
+    return Child(key);
+  }
+
+  /// Exactly one of two alternative keys; returns the one present.
+  std::string ExactlyOne(const std::string& a, const std::string& b) const {
+    const bool ha = Has(a), hb = Has(b);
+    if (ha != hb) return ha ? a : b;
+    throw InputError(file_, path_, fmt::format("exactly one of '{}' and '{}'", a, b),
+                     ha ? "both" : "neither");
+  }
+  /// At most one of two alternative keys.
+  void AtMostOne(const std::string& a, const std::string& b) const {
+    if (Has(a) && Has(b))
+      throw InputError(file_, path_, fmt::format("at most one of '{}' and '{}'", a, b), "both");
+  }
+
+  InputError Error(std::string_view key, const std::string& expected,
+                   const std::string& found) const {
+    return InputError(file_, PathOf(key), expected, found);
+  }
+  InputError Detail(std::string_view key, const std::string& detail) const {
+    return InputError::Detail(file_, key.empty() ? path_ : PathOf(key), detail);
+  }
+
+ private:
+  const json& j_;
+  std::string path_;
+  const std::string& file_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Sections.
+
+EarthModel ParseEarth(const std::optional<Section>& s) {
+  EarthModel earth;
+  earth.ellipsoid = Ellipsoid::Krasovsky1940();
+  if (!s) return earth;
+  const std::vector<std::string> common = {"model", "mu_m3_s2", "rotation_rate_rad_s",
+                                           "greenwich_angle_deg"};
+  std::vector<std::string> custom = common;
+  custom.insert(custom.end(), {"semi_major_axis_m", "inverse_flattening", "flattening"});
+  s->AllowOnly(custom);
+
+  const std::string model =
+      s->Choice("model", {"krasovsky1940", "wgs84", "custom"}, std::string("krasovsky1940"));
+  if (model == "custom") {
+    earth.ellipsoid.a = s->Number("semi_major_axis_m", Range::Above(0));
+    const std::string which = s->ExactlyOne("inverse_flattening", "flattening");
+    earth.ellipsoid.flattening = which == "flattening"
+                                     ? s->Number("flattening", Range::ClosedOpen(0, 1))
+                                     : 1.0 / s->Number("inverse_flattening", Range::Above(1));
+  } else {
+    s->AllowOnlyFor(common, fmt::format("\"model\": \"{}\" (only to \"custom\")", model));
+    earth.ellipsoid = model == "wgs84" ? Ellipsoid::Wgs84() : Ellipsoid::Krasovsky1940();
+  }
+  earth.mu = s->Number("mu_m3_s2", Range::Above(0), 3.986004418e14);
+  earth.rotation_rate = s->Number("rotation_rate_rad_s", Range::AtLeast(0), 7.292115e-5);
+  earth.greenwich_angle_t0 = s->Degrees("greenwich_angle_deg", Range::Closed(-360, 360), 0.0);
+  return earth;
+}
+
+// Mean anomaly [rad] from the true anomaly nu [rad] on an ellipse of eccentricity e < 1.
+double MeanFromTrueAnomaly(double nu, double e) {
+  const double E = 2.0 * std::atan2(std::sqrt(1.0 - e) * std::sin(nu / 2),
+                                    std::sqrt(1.0 + e) * std::cos(nu / 2));
+  return E - e * std::sin(E);
+}
+
+Orbit ParseOrbit(const Section& s, const EarthModel& earth) {
+  const std::vector<std::string> circular = {
+      "type", "radius_m", "altitude_m", "inclination_deg", "raan_deg", "arg_latitude_deg"};
+  const std::vector<std::string> keplerian = {
+      "type",     "semi_major_axis_m", "eccentricity",     "inclination_deg",
+      "raan_deg", "arg_perigee_deg",   "mean_anomaly_deg", "true_anomaly_deg"};
+  std::vector<std::string> all = circular;
+  for (const auto& k : keplerian)
+    if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
+  s.AllowOnly(all);
+
+  const std::string type = s.Choice("type", {"circular", "keplerian"});
+  s.AllowOnlyFor(type == "circular" ? circular : keplerian, fmt::format("\"type\": \"{}\"", type));
+  const double a_eq = earth.ellipsoid.a;
+  const Range angle = Range::Closed(-360, 360);
+  const double inclination = s.Degrees("inclination_deg", Range::Closed(0, 180));
+  const double raan = s.Degrees("raan_deg", angle, 0.0);
+
+  // An orbit reaching below the ellipsoid's equator is reported at the key that sets it.
+  auto check_perigee = [&](double r_p, std::string_view key) {
+    if (r_p >= a_eq) return;
+    throw s.Detail(key, fmt::format("orbit below the surface: perigee altitude {:.3f} km "
+                                    "(perigee radius {:.3f} km < equatorial radius a = {:.3f} km)",
+                                    (r_p - a_eq) / 1e3, r_p / 1e3, a_eq / 1e3));
+  };
+
+  if (type == "circular") {
+    const std::string size_key = s.ExactlyOne("radius_m", "altitude_m");
+    const double radius = size_key == "radius_m" ? s.Number("radius_m", Range::Above(0))
+                                                 : a_eq + s.Number("altitude_m", Range::Any());
+    const double u0 = s.Degrees("arg_latitude_deg", angle, 0.0);
+    check_perigee(radius, size_key);
+    return Orbit::Circular(earth.mu, radius, inclination, raan, u0);
+  }
+  KeplerElements el;
+  el.semi_major_axis = s.Number("semi_major_axis_m", Range::Above(0));
+  el.eccentricity = s.Number("eccentricity", Range::ClosedOpen(0, 1));
+  el.inclination = inclination;
+  el.raan = raan;
+  el.arg_perigee = s.Degrees("arg_perigee_deg", angle, 0.0);
+  const std::string anomaly = s.ExactlyOne("mean_anomaly_deg", "true_anomaly_deg");
+  const double value = s.Degrees(anomaly, angle);
+  el.mean_anomaly =
+      anomaly == "mean_anomaly_deg" ? value : MeanFromTrueAnomaly(value, el.eccentricity);
+  check_perigee(el.semi_major_axis * (1.0 - el.eccentricity), "");
+  return Orbit::Keplerian(earth.mu, el);
+}
+
+// A 3x3 matrix (rows) symmetric to a relative 1e-9 of its largest entry, returned exactly
+// symmetrised.
+Eigen::Matrix3d ReadSymmetric3(const Section& s, const std::string& key) {
+  const Eigen::Matrix3d M = ReadMatrix3(s.Get(key), s.file(), s.PathOf(key));
+  const double scale = M.cwiseAbs().maxCoeff();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) {
+      if (std::abs(M(i, j) - M(j, i)) > 1e-9 * scale)
+        throw s.Error(
+            key, "a symmetric matrix (to a relative 1e-9)",
+            fmt::format("[{}][{}] = {} but [{}][{}] = {}", i, j, Num(M(i, j)), j, i, Num(M(j, i))));
+    }
+  }
+  return 0.5 * (M + M.transpose());
+}
+
+Eigen::Matrix3d ParseInertia(const Section& s) {
+  const std::string key = "inertia_kg_m2";
+  const Eigen::Matrix3d Js = ReadSymmetric3(s, key);
+  // Ascending eigenvalues: the principal moments J_1 <= J_2 <= J_3.
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(Js).eigenvalues();
+  const std::string moments =
+      fmt::format("principal moments {:.6g}, {:.6g}, {:.6g} kg m^2", m(0), m(1), m(2));
+  if (!(m(0) > 0.0)) throw s.Error(key, "a positive definite matrix", moments);
+  // The largest moment is the only one that can break J_ii <= J_jj + J_kk. Relative slack of
+  // 1e-9 so that a thin plate (J_3 = J_1 + J_2 exactly) passes despite rounding.
+  if (m(2) > (m(0) + m(1)) + 1e-9 * m(2))
+    throw s.Error(
+        key, "principal moments satisfying the triangle inequality J_ii <= J_jj + J_kk",
+        fmt::format("J_3 = {:.6g} > J_1 + J_2 = {:.6g} ({})", m(2), m(0) + m(1), moments));
+  return Js;
+}
+
+Camera ParseCamera(const Section& s) {
+  s.AllowOnly({"focal_length_m", "image_velocity_m_s", "R_BC", "q_BC_wxyz"});
+  Camera cam;
+  cam.focal_length = s.Number("focal_length_m", Range::Above(0));
+  cam.image_velocity = s.Number("image_velocity_m_s", Range::Above(0));
+  s.AtMostOne("R_BC", "q_BC_wxyz");
+  if (s.Has("R_BC")) {
+    const Eigen::Matrix3d R = ReadMatrix3(s.Get("R_BC"), s.file(), s.PathOf("R_BC"));
+    const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (err > 1e-9)
+      throw s.Error("R_BC", "an orthonormal matrix (|R^T R - I| <= 1e-9)",
+                    fmt::format("max |R^T R - I| = {:.3g}", err));
+    const double det = R.determinant();
+    if (std::abs(det - 1.0) > 1e-9)
+      throw s.Error("R_BC", "a rotation (determinant +1)",
+                    fmt::format("determinant {:.6g} (a reflection)", det));
+    cam.R_BC = R;
+  } else if (s.Has("q_BC_wxyz")) {
+    const auto q = ReadNumbers(s.Get("q_BC_wxyz"), s.file(), s.PathOf("q_BC_wxyz"), 4,
+                               "a unit quaternion [w, x, y, z]");
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (std::abs(norm - 1.0) > 1e-6)
+      throw s.Error("q_BC_wxyz", "a unit quaternion [w, x, y, z] (norm within 1e-6 of 1)",
+                    fmt::format("norm {:.9g}", norm));
+    // The one place where the JSON order w,x,y,z meets Eigen's constructor (w, x, y, z).
+    cam.R_BC = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  }
+  return cam;
+}
+
+Wheels ParseWheels(const Section& s) {
+  s.AllowOnly({"max_torque_Nm", "min_torque_Nm", "max_momentum_Nms"});
+  Wheels w;
+  w.max_torque = s.Number("max_torque_Nm", Range::Above(0));
+  w.min_torque = s.Number("min_torque_Nm", Range::ClosedOpen(0, w.max_torque), 0.0);
+  w.max_momentum = s.Number("max_momentum_Nms", Range::Above(0));
+  return w;
+}
+
+// The wheels' limits come back through `wheels`: the assembly (layout) is built from them and
+// the "simulation" section's layout keys (ParseSimulation).
+Spacecraft ParseSatellite(const Section& s, Wheels* wheels) {
+  s.AllowOnly({"inertia_kg_m2", "camera", "wheels", "initial_total_momentum_Nms"});
+  Spacecraft sc;
+  sc.J_B = ParseInertia(s);
+  sc.camera = ParseCamera(s.Child("camera"));
+  *wheels = ParseWheels(s.Child("wheels"));
+  if (s.Has("initial_total_momentum_Nms")) {
+    const std::string key = "initial_total_momentum_Nms";
+    const auto h = ReadNumbers(s.Get(key), s.file(), s.PathOf(key), 3, "a vector [x, y, z] in I");
+    sc.initial_total_momentum_I = Eigen::Vector3d(h[0], h[1], h[2]);
+  }
+  return sc;
+}
+
+// [latitude, longitude] in degrees -> radians.
+LatLon ReadLatLon(const json& v, const std::string& file, const std::string& path) {
+  const auto ll = ReadNumbers(v, file, path, 2, "a point [latitude_deg, longitude_deg]");
+  if (!Range::Closed(-90, 90).Contains(ll[0])) {
+    std::string found = Num(ll[0]);
+    if (std::abs(ll[1]) <= 90) found += " (points are [latitude, longitude], latitude first)";
+    throw InputError(file, Index(path, 0), "a latitude in [-90, 90]", found);
+  }
+  if (!Range::Closed(-180, 180).Contains(ll[1]))
+    throw InputError(file, Index(path, 1), "a longitude in [-180, 180]", Num(ll[1]));
+  return {ll[0] * kDeg, ll[1] * kDeg};
+}
+
+std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
+                                        const std::filesystem::path& base_dir) {
+  const std::vector<std::string> paper = {"type", "alpha_rad",          "k",
+                                          "l",    "start_latitude_deg", "end_latitude_deg"};
+  const std::vector<std::string> waypoints = {"type", "points_deg"};
+  const std::vector<std::string> geojson = {"type", "file"};
+  const std::vector<std::string> geodesic = {"type", "from_deg", "to_deg"};
+  std::vector<std::string> all = paper;
+  all.insert(all.end(), {"points_deg", "file", "from_deg", "to_deg"});
+  s.AllowOnly(all);
+  const std::string type = s.Choice("type", {"paper", "waypoints", "geojson", "geodesic"});
+  const std::string context = fmt::format("\"type\": \"{}\"", type);
+
+  if (type == "paper") {
+    s.AllowOnlyFor(paper, context);
+    const double alpha = s.Number("alpha_rad", Range::Any());
+    const double k = s.Number("k", Range::Above(0));
+    const double l = s.Number("l", Range::Any());
+    const Range lat = Range::Open(-90, 90);
+    const double start_deg = s.Number("start_latitude_deg", lat);
+    const double end_deg = s.Number("end_latitude_deg", lat, -89.0);
+    if (!(end_deg < start_deg))
+      throw s.Error("end_latitude_deg",
+                    fmt::format("a latitude below start_latitude_deg = {} (the paper's route "
+                                "runs from north to south)",
+                                Num(start_deg)),
+                    Num(end_deg));
+    try {
+      return std::make_shared<PaperRoute>(ell, alpha, k, l,
+                                          PaperRoute::ParameterAtLatitude(k, start_deg * kDeg),
+                                          PaperRoute::ParameterAtLatitude(k, end_deg * kDeg));
+    } catch (const std::invalid_argument& e) {
+      throw s.Detail("", e.what());
+    }
+  }
+
+  if (type == "waypoints") {
+    s.AllowOnlyFor(waypoints, context);
+    const json& pts = s.Get("points_deg");
+    const std::string path = s.PathOf("points_deg");
+    const std::string expected = fmt::format(
+        "at least {} waypoints [[latitude_deg, longitude_deg], ...]", kMinSplineWaypoints);
+    if (!pts.is_array()) throw InputError(s.file(), path, expected, DescribeJsonValue(pts));
+    if (pts.size() < std::size_t(kMinSplineWaypoints))
+      throw InputError(s.file(), path, fmt::format("at least {} waypoints", kMinSplineWaypoints),
+                       fmt::format("{}", pts.size()));
+    std::vector<LatLon> w;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      w.push_back(ReadLatLon(pts[i], s.file(), Index(path, i)));
+    try {
+      return std::make_shared<SplineRoute>(ell, std::move(w));
+    } catch (const std::invalid_argument& e) {
+      throw s.Detail("points_deg", e.what());
+    }
+  }
+
+  if (type == "geojson") {
+    s.AllowOnlyFor(geojson, context);
+    const std::string given = s.String("file");
+    if (given.empty()) throw s.Error("file", "a path to a GeoJSON file", "an empty string");
+    std::filesystem::path route_path(given);
+    if (route_path.is_relative()) route_path = (base_dir / route_path).lexically_normal();
+    std::vector<LatLon> w;
+    try {
+      w = ReadGeoJsonLineString(route_path);
+    } catch (const InputError& e) {
+      throw s.Detail("file", e.what());
+    }
+    if (w.size() < std::size_t(kMinSplineWaypoints))
+      throw s.Error("file",
+                    fmt::format("a LineString of at least {} positions", kMinSplineWaypoints),
+                    fmt::format("{} in {}", w.size(), route_path.string()));
+    try {
+      return std::make_shared<SplineRoute>(ell, std::move(w));
+    } catch (const std::invalid_argument& e) {
+      throw s.Detail("file", fmt::format("{}: {}", route_path.string(), e.what()));
+    }
+  }
+
+  s.AllowOnlyFor(geodesic, context);
+  const LatLon from = ReadLatLon(s.Get("from_deg"), s.file(), s.PathOf("from_deg"));
+  const LatLon to = ReadLatLon(s.Get("to_deg"), s.file(), s.PathOf("to_deg"));
+  try {
+    return std::make_shared<GeodesicRoute>(ell, from, to);
+  } catch (const std::invalid_argument& e) {
+    throw s.Detail("", e.what());
+  }
+}
+
+Imaging ParseImaging(const std::optional<Section>& s) {
+  Imaging im;
+  if (!s) return im;
+  s->AllowOnly({"start_s", "duration_s", "sample_interval_s", "step_s"});
+  im.start = s->Number("start_s", Range::AtLeast(0), 0.0);
+  im.duration = s->OptionalNumber("duration_s", Range::Above(0)).value_or(NAN);
+  im.sample_interval = s->Number("sample_interval_s", Range::Above(0), 0.1);
+  // Default step: 0.1 s, but never coarser than the sampling.
+  im.step = std::min(0.1, im.sample_interval);
+  if (s->Has("step_s")) {
+    im.step = s->Number("step_s", Range::Above(0));
+    if (im.step > im.sample_interval)
+      throw s->Error(
+          "step_s",
+          fmt::format("a number > 0 and <= sample_interval_s = {}", Num(im.sample_interval)),
+          Num(im.step));
+  }
+  return im;
+}
+
+Limits ParseLimits(const std::optional<Section>& s) {
+  Limits lim;
+  if (!s) return lim;
+  s->AllowOnly({"max_off_nadir_deg", "min_sin_zeta"});
+  lim.max_off_nadir = s->Degrees("max_off_nadir_deg", Range::Open(0, 90), 45.0);
+  lim.min_sin_zeta = s->Number("min_sin_zeta", Range::OpenClosed(0, 1), std::sqrt(3.0) / 2.0);
+  return lim;
+}
+
+DisturbanceModel ParseDisturbances(const std::optional<Section>& s, const Eigen::Matrix3d& J_B) {
+  DisturbanceModel d;
+  if (!s) return d;
+  s->AllowOnly({"gravity_gradient", "aerodynamic", "inertia_error_kg_m2"});
+  d.gravity_gradient = s->Bool("gravity_gradient", true);
+  if (const auto a = s->OptionalChild("aerodynamic")) {
+    a->AllowOnly({"enabled", "drag_coefficient", "area_m2", "cp_offset_m", "cp_direction_B",
+                  "density_model", "density_kg_m3"});
+    AerodynamicModel& m = d.aerodynamic;
+    m.enabled = a->Bool("enabled", true);
+    m.drag_coefficient = a->Number("drag_coefficient", Range::Closed(0, 10), m.drag_coefficient);
+    m.area = a->Number("area_m2", Range::Closed(0, 1e4), m.area);
+    m.cp_offset = a->Number("cp_offset_m", Range::Closed(0, 100), m.cp_offset);
+    if (a->Has("cp_direction_B")) {
+      const std::string key = "cp_direction_B";
+      const auto e = ReadNumbers(a->Get(key), a->file(), a->PathOf(key), 3, "a vector [x, y, z]");
+      const Eigen::Vector3d v(e[0], e[1], e[2]);
+      if (!(v.norm() > 0)) throw a->Error(key, "a non-zero direction", "[0, 0, 0]");
+      m.cp_direction_B = v.normalized();
+    }
+    const std::string model =
+        a->Choice("density_model", {"exponential", "fixed"}, std::string("exponential"));
+    if (model == "fixed") {
+      m.fixed_density = a->Number("density_kg_m3", Range::Closed(0, 2));
+    } else if (a->Has("density_kg_m3")) {
+      throw a->Detail("density_kg_m3",
+                      "applies only with \"density_model\": \"fixed\" (the exponential model "
+                      "computes the density from the height)");
+    }
+  }
+  if (s->Has("inertia_error_kg_m2")) {
+    const std::string key = "inertia_error_kg_m2";
+    d.inertia_error_B = ReadSymmetric3(*s, key);
+    const double m0 =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J_B + d.inertia_error_B).eigenvalues()(0);
+    if (!(m0 > 0))
+      throw s->Error(key, "an error keeping the true inertia J + dJ positive definite",
+                     fmt::format("smallest principal moment of J + dJ {:.6g} kg m^2", m0));
+  }
+  return d;
+}
+
+// Section "control": law (7) gains and implementation. Gains are optional (a later `tune` picks
+// them); `Scenario::control_gains_given` says whether they were given.
+ControllerOptions ParseControl(const std::optional<Section>& s, bool* gains_given) {
+  ControllerOptions c;
+  *gains_given = false;
+  if (!s) return c;
+  s->AllowOnly({"k_a_Nm", "k_omega_Nms", "rate_Hz", "disturbances_known"});
+  if (s->Has("k_a_Nm") != s->Has("k_omega_Nms"))
+    throw InputError(s->file(), s->path(), "both 'k_a_Nm' and 'k_omega_Nms' or neither",
+                     s->Has("k_a_Nm") ? "only 'k_a_Nm'" : "only 'k_omega_Nms'");
+  if (s->Has("k_a_Nm")) {
+    c.k_a = s->Number("k_a_Nm", Range::Above(0));
+    c.k_omega = s->Number("k_omega_Nms", Range::Above(0));
+    *gains_given = true;
+  }
+  c.rate = s->Number("rate_Hz", Range::Closed(0, 1e4), c.rate);
+  c.disturbances_known = s->Bool("disturbances_known", false);
+  return c;
+}
+
+// Section "simulation": integrator, outputs, initial error, and the layout of the wheel
+// assembly (kept in this section for compatibility of the format; the assembly itself belongs
+// to the spacecraft and every analysis uses it).
+SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels& wheels,
+                                  WheelAssembly* assembly) {
+  SimulationOptions o;
+  *assembly = WheelAssembly::ThreeAxis(wheels);
+  if (!s) return o;
+  s->AllowOnly({"integrator", "step_s", "rel_tol", "output_interval_s",
+                "initial_attitude_error_deg", "initial_rate_error_rad_s", "open_loop", "wheels",
+                "pyramid_elevation_deg", "wheel_axes_B", "quantization_Nm"});
+  o.integrator = s->Choice("integrator", {"rk4", "dormand_prince"}, std::string("rk4")) == "rk4"
+                     ? Integrator::kRk4
+                     : Integrator::kDormandPrince;
+  o.step = s->Number("step_s", Range::Closed(1e-6, 10), o.step);
+  o.rel_tol = s->Number("rel_tol", Range::Closed(1e-14, 1e-3), o.rel_tol);
+  o.output_interval = s->Number("output_interval_s", Range::Closed(1e-3, 3600), o.output_interval);
+  auto vec3 = [&](const std::string& key, double scale, Eigen::Vector3d* out) {
+    if (!s->Has(key)) return;
+    const auto v = ReadNumbers(s->Get(key), s->file(), s->PathOf(key), 3, "a vector [1, 2, 3]");
+    *out = scale * Eigen::Vector3d(v[0], v[1], v[2]);
+  };
+  vec3("initial_attitude_error_deg", kDeg, &o.initial_attitude_error);
+  vec3("initial_rate_error_rad_s", 1.0, &o.initial_rate_error);
+  o.open_loop = s->Bool("open_loop", false);
+  const std::string kind =
+      s->Choice("wheels", {"three_axis", "pyramid4", "custom"}, std::string("three_axis"));
+  if (kind != "custom" && s->Has("wheel_axes_B"))
+    throw s->Detail("wheel_axes_B", "applies only with \"wheels\": \"custom\"");
+  if (kind == "custom") {
+    // One row per wheel: its spin direction in B (normalised here).
+    const std::string key = "wheel_axes_B";
+    const json& rows = s->Get(key);
+    if (!rows.is_array() || rows.empty() || rows.size() > static_cast<std::size_t>(kMaxWheels))
+      throw s->Error(key, fmt::format("an array of 1 to {} directions [x, y, z]", kMaxWheels),
+                     DescribeJsonValue(rows));
+    WheelAxes axes(3, static_cast<Eigen::Index>(rows.size()));
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+      const auto v =
+          ReadNumbers(rows[j], s->file(), Index(s->PathOf(key), j), 3, "a direction [x, y, z]");
+      const Eigen::Vector3d a(v[0], v[1], v[2]);
+      if (!(a.norm() > 0))
+        throw InputError(s->file(), Index(s->PathOf(key), j), "a non-zero direction", "[0, 0, 0]");
+      axes.col(static_cast<Eigen::Index>(j)) = a.normalized();
+    }
+    *assembly = WheelAssembly::Custom(wheels, axes);
+    try {
+      assembly->Validate();
+    } catch (const std::invalid_argument& e) {
+      throw s->Detail(key, e.what());
+    }
+  }
+  if (kind == "pyramid4") {
+    *assembly = WheelAssembly::Pyramid4(
+        wheels, s->Degrees("pyramid_elevation_deg", Range::Open(0, 90), 35.26438968275465));
+  } else if (s->Has("pyramid_elevation_deg")) {
+    throw s->Detail("pyramid_elevation_deg", "applies only with \"wheels\": \"pyramid4\"");
+  }
+  assembly->quantization = s->Number("quantization_Nm", Range::Closed(0, wheels.max_torque), 0.0);
+  return o;
+}
+
+// Section "targets". Blur either as an image-velocity error or as smear in pixels; the line
+// period of a TDI camera is the time the image takes to move one pixel, so it must agree with
+// V = pixel pitch / line period (checked to 1%).
+Targets ParseTargets(const std::optional<Section>& s, const Camera& cam) {
+  Targets t;
+  if (!s) return t;
+  t.given = true;
+  s->AllowOnly({"max_displacement_m", "max_image_velocity_error_m_s", "blur", "required_margin"});
+  t.max_displacement = s->Number("max_displacement_m", Range::Above(0), t.max_displacement);
+  t.required_margin = s->Number("required_margin", Range::Closed(0, 10), 0.0);
+  s->AtMostOne("max_image_velocity_error_m_s", "blur");
+  if (s->Has("max_image_velocity_error_m_s"))
+    t.max_image_velocity_error = s->Number("max_image_velocity_error_m_s", Range::Above(0));
+  if (const auto b = s->OptionalChild("blur")) {
+    b->AllowOnly({"max_smear_px", "pixel_pitch_m", "tdi_stages", "line_period_s"});
+    const double smear = b->Number("max_smear_px", Range::Above(0));
+    const double pitch = b->Number("pixel_pitch_m", Range::Above(0));
+    const double stages = b->Number("tdi_stages", Range::Closed(1, 1024), 1.0);
+    if (stages != std::floor(stages))
+      throw b->Error("tdi_stages", "a whole number of stages", Num(stages));
+    const double v_line = pitch / cam.image_velocity;  // [s] one pixel at the required V
+    const double line = b->Number("line_period_s", Range::Above(0), v_line);
+    if (std::abs(line / v_line - 1.0) > 0.01)
+      throw b->Error("line_period_s",
+                     fmt::format("pixel_pitch_m / image_velocity_m_s = {:.6g} s (within 1%: the "
+                                 "image moves one pixel per line)",
+                                 v_line),
+                     Num(line));
+    t.max_image_velocity_error = smear * pitch / (stages * line);
+  }
+  return t;
+}
+
+// Section "tuning": options of the gain design (docs/tuning.md); defaults in TuningOptions.
+TuningOptions ParseTuning(const std::optional<Section>& s) {
+  TuningOptions o;
+  if (!s) return o;
+  s->AllowOnly({"safety_factor", "bandwidth_fraction", "zeta_min", "zeta_max", "k_a_min_Nm",
+                "k_a_max_Nm", "k_omega_min_Nms", "k_omega_max_Nms", "agreement_tol",
+                "sensitivity_interval_s", "solver"});
+  o.safety_factor = s->Number("safety_factor", Range::Closed(1, 100), o.safety_factor);
+  o.bandwidth_fraction =
+      s->Number("bandwidth_fraction", Range::Closed(1e-4, 0.5), o.bandwidth_fraction);
+  o.zeta_min = s->Number("zeta_min", Range::Closed(0.05, 20), o.zeta_min);
+  o.zeta_max = s->Number("zeta_max", Range::Closed(0.05, 20), o.zeta_max);
+  if (o.zeta_max < o.zeta_min)
+    throw s->Error("zeta_max", fmt::format("a value >= zeta_min = {}", o.zeta_min),
+                   Num(o.zeta_max));
+  o.k_a_min = s->Number("k_a_min_Nm", Range::Above(0), o.k_a_min);
+  o.k_a_max = s->Number("k_a_max_Nm", Range::Above(0), o.k_a_max);
+  if (o.k_a_max <= o.k_a_min)
+    throw s->Error("k_a_max_Nm", fmt::format("a value > k_a_min_Nm = {}", o.k_a_min),
+                   Num(o.k_a_max));
+  o.k_omega_min = s->Number("k_omega_min_Nms", Range::Above(0), o.k_omega_min);
+  o.k_omega_max = s->Number("k_omega_max_Nms", Range::Above(0), o.k_omega_max);
+  if (o.k_omega_max <= o.k_omega_min)
+    throw s->Error("k_omega_max_Nms", fmt::format("a value > k_omega_min_Nms = {}", o.k_omega_min),
+                   Num(o.k_omega_max));
+  o.agreement_tol = s->Number("agreement_tol", Range::Closed(1e-9, 1), o.agreement_tol);
+  o.sensitivity_interval =
+      s->Number("sensitivity_interval_s", Range::Closed(1e-3, 600), o.sensitivity_interval);
+  o.solver = s->Choice("solver", {"both", "nlopt", "ipopt"}, std::string("both"));
+  return o;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+std::string DescribeJsonValue(const json& v) {
+  switch (v.type()) {
+    case json::value_t::null:
+      return "null";
+    case json::value_t::boolean:
+      return fmt::format("a boolean {}", v.get<bool>() ? "true" : "false");
+    case json::value_t::string: {
+      // Long strings are cut so that the message stays one line.
+      const std::string d = v.dump();
+      if (d.size() <= 42) return fmt::format("a string {}", d);
+      return fmt::format("a string {}...\"", d.substr(0, 38));
+    }
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned:
+      return fmt::format("a number {}", v.dump());
+    case json::value_t::number_float:
+      return fmt::format("a number {}", Num(v.get<double>()));
+    case json::value_t::array: {
+      if (v.empty()) return "an empty array";
+      const std::string d = v.dump();
+      if (d.size() <= 40) return fmt::format("an array {}", d);
+      return fmt::format("an array of {} elements", v.size());
+    }
+    case json::value_t::object:
+      return v.empty() ? "an empty object" : "an object";
+    case json::value_t::binary:
+    case json::value_t::discarded:
+      break;
+  }
+  return "an unsupported value";
+}
+
+json ParseJsonText(const std::string& text, const std::string& file) {
+  DuplicateKeyCheck check(file);
+  try {
+    return json::parse(text, std::ref(check));
+  } catch (const json::parse_error& e) {
+    // e.byte is the 1-based position of the last character read, the one that broke the syntax.
+    const std::size_t pos = e.byte == 0 ? 0 : e.byte - 1;
+    const auto [line, column] = LineColumn(text, pos);
+    throw InputError::Detail(file, "",
+                             fmt::format("invalid JSON at line {}, column {}: {}", line, column,
+                                         ParseErrorDetail(e.what())));
+  }
+}
+
+json ReadJsonFile(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError::Detail(file, "", "cannot open file (it is a directory)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError::Detail(file, "", "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError::Detail(file, "", "cannot read file");
+  return ParseJsonText(text.str(), file);
+}
+
+Scenario ParseScenario(const json& doc, const std::string& file,
+                       const std::filesystem::path& base_dir) {
+  const Section top(doc, "", file);
+  top.AllowOnly({"name", "description", "earth", "orbit", "satellite", "route", "imaging", "limits",
+                 "disturbances", "targets", "control", "tuning", "simulation"});
+  Scenario sc;
+  sc.source = file;
+  sc.name = top.String("name", std::filesystem::path(file).stem().string());
+  sc.description = top.String("description", "");
+  sc.mission.earth = ParseEarth(top.OptionalChild("earth"));
+  sc.mission.orbit = ParseOrbit(top.Child("orbit"), sc.mission.earth);
+  Wheels wheel_limits;
+  sc.mission.spacecraft = ParseSatellite(top.Child("satellite"), &wheel_limits);
+  sc.mission.route = ParseRoute(top.Child("route"), sc.mission.earth.ellipsoid, base_dir);
+  sc.mission.imaging = ParseImaging(top.OptionalChild("imaging"));
+  sc.mission.limits = ParseLimits(top.OptionalChild("limits"));
+  sc.mission.disturbances =
+      ParseDisturbances(top.OptionalChild("disturbances"), sc.mission.spacecraft.J_B);
+  sc.mission.targets = ParseTargets(top.OptionalChild("targets"), sc.mission.spacecraft.camera);
+  sc.mission.control = ParseControl(top.OptionalChild("control"), &sc.mission.control_gains_given);
+  sc.tuning = ParseTuning(top.OptionalChild("tuning"));
+  sc.simulation =
+      ParseSimulation(top.OptionalChild("simulation"), wheel_limits, &sc.mission.spacecraft.wheels);
+  return sc;
+}
+
+Scenario LoadScenario(const std::filesystem::path& path) {
+  const json doc = ReadJsonFile(path);
+  return ParseScenario(doc, path.string(), path.parent_path());
+}
+
+}  // namespace acsroute

@@ -1,0 +1,148 @@
+// The whole analysis of one scenario: reference -> screen -> gains -> confirmation.
+#include "acsroute/pipeline/pipeline.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+
+namespace acsroute {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Why a simulated maximum can exceed its linearised bound: the limits the bound ignores.
+std::string ModelGap(const Scenario& sc, const SimulationSummary& s) {
+  std::vector<std::string> gaps;
+  if (s.saturated_fraction > 0)
+    gaps.push_back(fmt::format("torque saturation in {:.3g}% of the control updates",
+                               100 * s.saturated_fraction));
+  if (s.momentum_saturated_fraction > 0)
+    gaps.push_back(fmt::format("wheel momentum saturation in {:.3g}% of the updates",
+                               100 * s.momentum_saturated_fraction));
+  if (s.deadband_fraction > 0)
+    gaps.push_back(fmt::format("deadband in {:.3g}% of the updates", 100 * s.deadband_fraction));
+  if (sc.simulation.initial_attitude_error.norm() > 0 ||
+      sc.simulation.initial_rate_error.norm() > 0)
+    gaps.push_back("a non-zero initial error (the bounds start from zero error)");
+  if (sc.simulation.open_loop) gaps.push_back("the controller is off (open loop)");
+  std::string out;
+  for (const std::string& g : gaps) out += (out.empty() ? "" : "; ") + g;
+  if (out.empty())
+    out =
+        "no actuator limit was active: a nonlinearity or the discrete control beyond the "
+        "linearised bounds, or a bug";
+  return out;
+}
+
+}  // namespace
+
+PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
+  PipelineResult res;
+  const ReferenceGenerator gen = sc.reference_generator();
+  auto t0 = std::chrono::steady_clock::now();
+  res.reference = SynthesizeReference(gen, sc.reference_options());
+  res.reference_summary = Summarize(res.reference);
+  res.check = CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft,
+                               sc.mission.disturbances, {});
+  res.timing_check_s = Seconds(t0);
+  res.control = sc.mission.control;
+  res.gains_source = sc.mission.control_gains_given ? "scenario" : "none";
+  if (res.reference.failure) {
+    res.verdict = "geometry";
+    res.reasons.push_back(res.reference.failure->message);
+    return res;
+  }
+  // Only failed hard checks decide; the curvature screen (12) is an estimate (soft) and is
+  // reported by the check itself, not counted against the route.
+  for (const Check& c : res.check.checks)
+    if (c.hard && !c.passed) res.reasons.push_back(c.reason);
+
+  // Gains: designed, or the scenario's with their prediction.
+  t0 = std::chrono::steady_clock::now();
+  TuningOptions topt = sc.tuning;
+  if (opt.solver) topt.solver = *opt.solver;
+  std::optional<TuningProblem> problem;
+  try {
+    problem = BuildTuningProblem(
+        gen, res.reference, res.check, sc.mission.spacecraft, sc.mission.disturbances,
+        sc.mission.control, sc.mission.targets.max_displacement,
+        sc.mission.targets.max_image_velocity_error, sc.mission.targets.required_margin, topt);
+  } catch (const std::exception& e) {
+    res.reasons.push_back(fmt::format("the gain-design problem cannot be built: {}", e.what()));
+  }
+  std::optional<Prediction> predicted;
+  const bool design = opt.tune && (!sc.mission.control_gains_given || opt.force_tune);
+  if (problem && design) {
+    res.tuning = TuneGains(*problem);
+    res.control.k_a = res.tuning->k_a;
+    res.control.k_omega = res.tuning->k_omega;
+    res.gains_source = "tuned";
+    predicted = res.tuning->predicted;
+    if (!res.tuning->feasible) res.reasons.push_back(res.tuning->verdict);
+  } else if (problem && sc.mission.control_gains_given) {
+    predicted = Predict(*problem, sc.mission.control.k_a, sc.mission.control.k_omega);
+  }
+  res.predicted = predicted;
+  res.problem = problem;
+  res.timing_tune_s = Seconds(t0);
+
+  if (opt.confirm && res.gains_source != "none") {
+    t0 = std::chrono::steady_clock::now();
+    const SimulationModel model{gen, res.reference, sc.mission.spacecraft, sc.mission.disturbances};
+    // RK4 accuracy on the designed loop: the fastest pole of J a'' + k_w a' + 2 k_a a = 0,
+    // w_n (zeta + sqrt(zeta^2 - 1)) when overdamped and w_n otherwise, times the step <= 0.2
+    // (local error (lambda h)^5 / 120 < 3e-6), keeping the step a divisor of the control period.
+    SimulationOptions so = sc.simulation;
+    double lambda = 0;
+    for (int i = 0; i < 3; ++i) {
+      const AxisBounds b = ComputeAxisBounds(sc.mission.spacecraft.J_B(i, i), res.control.k_a,
+                                             res.control.k_omega, 0.0);
+      lambda =
+          std::max(lambda, b.zeta > 1 ? b.w_n * (b.zeta + std::sqrt(b.zeta * b.zeta - 1)) : b.w_n);
+    }
+    if (lambda * so.step > 0.2) {
+      so.step = 0.2 / lambda;
+      if (res.control.rate > 0) {
+        const double T = 1.0 / res.control.rate;
+        so.step = T / std::ceil(T / so.step);
+      }
+    }
+    res.simulation = Simulate(model, res.control, so, [&](const SimulationRow& r) {
+      if (opt.keep_series) res.rows.push_back(r);
+    });
+    res.timing_simulate_s = Seconds(t0);
+    const SimulationSummary& s = *res.simulation;
+    if (s.failure) res.reasons.push_back("simulation: " + *s.failure);
+    if (predicted) {
+      auto row = [&](const char* q, double p, double v) {
+        ConfirmationRow c{q, p, v, p > 0 ? v / p : 0.0, v > p, ""};
+        if (c.exceeded) c.note = ModelGap(sc, s);
+        res.confirmation.push_back(c);
+      };
+      row("max_displacement_m", predicted->max_displacement, s.max_displacement);
+      row("max_image_velocity_error_along_m_s", predicted->max_dV_along, s.max_dV_along);
+      row("max_image_velocity_error_cross_m_s", predicted->max_dV_cross, s.max_dV_cross);
+      row("max_attitude_error_rad", predicted->max_attitude_error, s.max_attitude_error_angle);
+      row("max_rate_error_rad_s", predicted->max_rate_error, s.max_rate_error_norm);
+    }
+    if (sc.mission.targets.given || res.tuning) {
+      if (s.max_displacement > sc.mission.targets.max_displacement)
+        res.reasons.push_back(
+            fmt::format("simulated displacement {:.4g} m exceeds the target {:.4g} m",
+                        s.max_displacement, sc.mission.targets.max_displacement));
+      const double dv = std::max(s.max_dV_along, s.max_dV_cross);
+      if (dv > sc.mission.targets.max_image_velocity_error)
+        res.reasons.push_back(
+            fmt::format("simulated image-velocity error {:.4g} m/s exceeds the target {:.4g} m/s",
+                        dv, sc.mission.targets.max_image_velocity_error));
+    }
+  }
+  res.verdict = res.reasons.empty() ? "feasible" : "infeasible";
+  return res;
+}
+
+}  // namespace acsroute

@@ -1,0 +1,336 @@
+#include "acsroute/simulation/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "acsroute/math/integrators.hpp"
+
+namespace acsroute {
+namespace {
+
+// Passive elementary rotations (the paper's convention: rows of the DCM are the new axes).
+Eigen::Matrix3d R1(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d m;
+  m << 1, 0, 0, 0, c, s, 0, -s, c;
+  return m;
+}
+Eigen::Matrix3d R2(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d m;
+  m << c, 0, -s, 0, 1, 0, s, 0, c;
+  return m;
+}
+Eigen::Matrix3d R3(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d m;
+  m << c, s, 0, -s, c, 0, 0, 0, 1;
+  return m;
+}
+
+}  // namespace
+
+void SimulationOptions::Validate() const {
+  if (!(std::isfinite(step) && step > 0))
+    throw std::invalid_argument(fmt::format("simulation.step_s = {}: must be > 0", step));
+  if (!(std::isfinite(output_interval) && output_interval > 0))
+    throw std::invalid_argument(
+        fmt::format("simulation.output_interval_s = {}: must be > 0", output_interval));
+  if (!(rel_tol > 0 && rel_tol < 1))
+    throw std::invalid_argument(fmt::format("simulation.rel_tol = {}: must be in (0, 1)", rel_tol));
+  if (!initial_attitude_error.allFinite() || !initial_rate_error.allFinite() ||
+      !extra_torque_B.allFinite())
+    throw std::invalid_argument("simulation initial errors must be finite");
+}
+
+Eigen::Vector3d EulerAngles231(const Eigen::Matrix3d& A) {
+  // A = R1(a1) R3(a3) R2(a2): a12 = sin a3, a11 = cos a2 cos a3, a13 = -sin a2 cos a3,
+  // a22 = cos a3 cos a1, a32 = -cos a3 sin a1 (sec. 3.2, the clean list).
+  const double a3 = std::asin(std::clamp(A(0, 1), -1.0, 1.0));
+  const double a2 = std::atan2(-A(0, 2), A(0, 0));
+  const double a1 = std::atan2(-A(2, 1), A(1, 1));
+  return {a1, a2, a3};
+}
+
+Eigen::Matrix3d RotationFromEuler231(const Eigen::Vector3d& a) {
+  return R1(a.x()) * R3(a.z()) * R2(a.y());
+}
+
+Eigen::Vector3d ControlLaw7(const ControllerOptions& opt, const Eigen::Matrix3d& J,
+                            const Eigen::Matrix3d& R_BC, const Eigen::Matrix3d& R_IB,
+                            const Eigen::Vector3d& w, const ReferenceSample& ref,
+                            const Eigen::Vector3d& M_ext_B, Eigen::Matrix3d* A_out,
+                            Eigen::Vector3d* w_rel_out) {
+  // The paper's A = G F G^T with G = R_BC, F = R_CR is R_BD, D the desired body frame
+  // (R_ID = R_IR R_CB); its w_ref = G Omega_ref = R_BC w_IR_R = w_ID_D.
+  const Eigen::Matrix3d A = R_IB.transpose() * ref.R_IR * R_BC.transpose();
+  const Eigen::Vector3d w_ref = R_BC * ref.w_IR_R;
+  const Eigen::Vector3d wdot_ref = R_BC * ref.wdot_IR_R;
+  const Eigen::Vector3d w_rel = w - A * w_ref;  // omega_rel = omega_abs - A omega_ref
+  const Eigen::Vector3d S(A(1, 2) - A(2, 1), A(2, 0) - A(0, 2), A(0, 1) - A(1, 0));
+  // Law, eq. (7): M = -M_ext + w x J w - J [w_rel]x A w_ref + J A w_ref' - k_a S - k_w w_rel.
+  Eigen::Vector3d M = w.cross(J * w) - J * (w_rel.cross(A * w_ref)) + J * (A * wdot_ref) -
+                      opt.k_a * S - opt.k_omega * w_rel;
+  if (opt.disturbances_known) M -= M_ext_B;
+  if (A_out) *A_out = A;
+  if (w_rel_out) *w_rel_out = w_rel;
+  return M;
+}
+
+ImageQuality EvaluateImageQuality(const EarthModel& earth, const Camera& camera, double t,
+                                  const Eigen::Matrix3d& R_IC, const Eigen::Vector3d& w_IC_I,
+                                  const Eigen::Vector3d& p_IoS_I, const Eigen::Vector3d& v_IoS_I,
+                                  const Eigen::Vector3d& p_EoT_desired_E) {
+  ImageQuality q;
+  const Eigen::Matrix3d R_EI = earth.R_IE(t).transpose();
+  const RayHit hit = IntersectRay(earth.ellipsoid, R_EI * p_IoS_I, R_EI * R_IC.col(0));
+  if (hit.kind != RayHit::Kind::kHit) return q;
+  q.hit = true;
+  q.p_EoT_E = hit.point;
+  q.displacement = (hit.point - p_EoT_desired_E).norm();
+  // sec. 3.4: V_rel = Omega_E x r_p - V_s - w x (r_p - r_s) with the actual camera rate, image
+  // velocity f/rho (V_rel, e_i) with the actual camera axes; V2^0 = -V, V3^0 = 0.
+  const Eigen::Vector3d r_p = R_EI.transpose() * hit.point;
+  const Eigen::Vector3d rho = r_p - p_IoS_I;
+  const Eigen::Vector3d v_rel = earth.w_IE_I().cross(r_p) - v_IoS_I - w_IC_I.cross(rho);
+  const double k = camera.focal_length / rho.norm();
+  q.dV_along = k * v_rel.dot(R_IC.col(1)) + camera.image_velocity;
+  q.dV_cross = k * v_rel.dot(R_IC.col(2));
+  return q;
+}
+
+SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ctl,
+                           const SimulationOptions& opt,
+                           const std::function<void(const SimulationRow&)>& on_row) {
+  ctl.Validate();
+  opt.Validate();
+  m.spacecraft.wheels.Validate();
+  const ReferenceTrajectory& ref = m.reference;
+  if (ref.samples.empty()) throw std::invalid_argument("simulation: empty reference");
+  const EarthModel& earth = m.gen.earth();
+  const Orbit& orbit = m.gen.orbit();
+  const Camera& cam = m.spacecraft.camera;
+  const Eigen::Matrix3d& R_BC = cam.R_BC;
+  const Eigen::Matrix3d J_nom = m.spacecraft.J_B;
+  const DisturbanceModel& dist = m.disturbances;
+  // The plant has J + dJ, the controller J. EnvironmentalTorques adds dJ to the J it is given,
+  // so it is always called with J_nom (the gravity gradient then acts on J + dJ, once).
+  const Eigen::Matrix3d J_true = J_nom + dist.inertia_error_B;
+  const Eigen::Matrix3d J_true_inv = J_true.inverse();
+  const int nw = m.spacecraft.wheels.size();
+
+  const double t0 = ref.samples.front().t, t_end = ref.samples.back().t;
+  // Ticks: control updates (discrete) or output instants (continuous law).
+  const bool continuous = ctl.rate == 0.0;
+  const double tick = continuous ? opt.output_interval : 1.0 / ctl.rate;
+  const int n_sub = std::max(1, static_cast<int>(std::ceil(tick / opt.step - 1e-9)));
+  const double h = tick / n_sub;
+  const int out_every = std::max(1, static_cast<int>(std::lround(opt.output_interval / tick)));
+  const long n_ticks = static_cast<long>(std::floor((t_end - t0) / tick + 1e-9));
+
+  // Initial state: the reference at t0 with the requested error (sec. 4: aligned, zero rate).
+  PlantState x;
+  {
+    const ReferenceSample& r0 = ref.samples.front();
+    const Eigen::Matrix3d F = RotationFromEuler231(opt.initial_attitude_error);  // R_CR
+    const Eigen::Matrix3d R_IC = r0.R_IR * F.transpose();
+    const Eigen::Matrix3d R_IB = R_IC * R_BC.transpose();
+    x.q_IB = Eigen::Quaterniond(R_IB).normalized();
+    const Eigen::Vector3d w_IC_C = F * r0.w_IR_R + opt.initial_rate_error;
+    x.w_IB_B = R_BC * w_IC_C;
+    // Wheels hold the rest of the total momentum: A h = R_BI H0 - J w (least norm).
+    const Eigen::Vector3d need =
+        R_IB.transpose() * m.spacecraft.initial_total_momentum_I - J_true * x.w_IB_B;
+    x.h = WheelMomenta(m.spacecraft.wheels, need);
+  }
+
+  // The attitude-independent environment depends on t only: RK4 evaluates it at t, t + h/2
+  // (twice) and t + h, and the next step starts at t + h, so two cached times halve the work.
+  struct EnvCache {
+    double t = NAN;
+    EnvironmentState env;
+  };
+  std::array<EnvCache, 2> env_cache;
+  int env_next = 0;
+  auto environment = [&](double t) -> const EnvironmentState& {
+    for (const EnvCache& c : env_cache)
+      if (c.t == t) return c.env;
+    EnvCache& c = env_cache[env_next];
+    env_next ^= 1;
+    const OrbitState os = orbit.StateAt(t);
+    c.t = t;
+    c.env = EnvironmentAt(dist, earth, os.p_IoS_I, os.v_IoS_I, t);
+    return c.env;
+  };
+  auto env_torque = [&](double t, const PlantState& s) -> Eigen::Vector3d {
+    const Eigen::Matrix3d R_BI = s.q_IB.toRotationMatrix().transpose();
+    return EnvironmentalTorques(dist, earth, J_nom, R_BI, environment(t)).total_B() +
+           opt.extra_torque_B;
+  };
+  // The reference at the control and output instants (often the same instant): one slot.
+  double ref_t = NAN;
+  ReferenceSample ref_s;
+  auto reference_at = [&](double t) -> const ReferenceSample& {
+    if (t != ref_t) {
+      ref_s = ref.At(m.gen, std::min(t, t_end));
+      ref_t = t;
+    }
+    return ref_s;
+  };
+
+  SimulationSummary sum;
+  sum.max_wheel_momentum = WheelVector::Zero(nw);
+  long updates = 0, sat = 0, dead = 0, msat = 0;
+  ActuatorOutput act;
+  act.tau = WheelVector::Zero(nw);
+  act.tau_command = WheelVector::Zero(nw);
+
+  auto command = [&](double t, const PlantState& s, Eigen::Vector3d* cmd) {
+    if (opt.open_loop) {
+      ActuatorOutput a;
+      a.tau = a.tau_command = WheelVector::Zero(nw);
+      *cmd = Eigen::Vector3d::Zero();
+      return a;
+    }
+    const ReferenceSample& r = reference_at(t);
+    const Eigen::Vector3d M_ext =
+        ctl.disturbances_known ? env_torque(t, s) : Eigen::Vector3d::Zero();
+    *cmd = ControlLaw7(ctl, J_nom, R_BC, s.q_IB.toRotationMatrix(), s.w_IB_B, r, M_ext);
+    return AllocateWheelTorques(m.spacecraft.wheels, *cmd, s.w_IB_B, s.h);
+  };
+
+  auto rates = [&](double t, const PlantVector& v, const WheelVector& tau) {
+    const PlantState s = Unpack(v, nw);
+    return PackRates(
+        PlantDerivative(J_true, J_true_inv, m.spacecraft.wheels.axes_B, s, tau, env_torque(t, s)));
+  };
+
+  Eigen::Vector3d last_cmd = Eigen::Vector3d::Zero();
+  auto emit = [&](double t, const PlantState& s) {
+    const ReferenceSample& r = reference_at(t);
+    SimulationRow row;
+    row.t = t;
+    const Eigen::Matrix3d R_IB = s.q_IB.toRotationMatrix();
+    const Eigen::Matrix3d R_IC = R_IB * R_BC;
+    const Eigen::Matrix3d F = R_IC.transpose() * r.R_IR;  // R_CR
+    row.euler_231 = EulerAngles231(F);
+    const Eigen::Vector3d w_IC_C = R_BC.transpose() * s.w_IB_B;
+    row.w_RC_C = w_IC_C - F * r.w_IR_R;
+    const OrbitState os = orbit.StateAt(t);
+    const ImageQuality iq = EvaluateImageQuality(earth, cam, t, R_IC, R_IB * s.w_IB_B, os.p_IoS_I,
+                                                 os.v_IoS_I, r.p_EoT_E);
+    if (!iq.hit) {
+      sum.failure = fmt::format("the boresight does not meet the Earth at t = {:.3f} s", t);
+      return false;
+    }
+    row.displacement = iq.displacement;
+    row.p_EoT_actual_E = iq.p_EoT_E;
+    row.dV_along = iq.dV_along;
+    row.dV_cross = iq.dV_cross;
+    row.commanded_B = last_cmd;
+    row.applied_B = act.applied_B;
+    row.h = s.h;
+    row.torque_saturated = act.torque_saturated;
+    row.in_deadband = act.in_deadband;
+    row.momentum_saturated = act.momentum_saturated;
+    const Eigen::Matrix3d A = R_BC * F * R_BC.transpose();
+    const Eigen::Vector3d w_rel = R_BC * row.w_RC_C;
+    row.lyapunov = 0.5 * w_rel.dot(J_nom * w_rel) + ctl.k_a * (3.0 - A.trace());
+    // Body-axis errors, comparable with the per-axis bounds of sec. 3.3: the rotation vector
+    // of A = R_BD and w_rel = w_DB_B.
+    const Eigen::AngleAxisd aa(A);
+    const Eigen::Vector3d psi_B = aa.angle() * aa.axis();
+    sum.max_attitude_error_B = sum.max_attitude_error_B.cwiseMax(psi_B.cwiseAbs());
+    sum.max_rate_error_B = sum.max_rate_error_B.cwiseMax(w_rel.cwiseAbs());
+    sum.max_attitude_error_angle = std::max(sum.max_attitude_error_angle, std::abs(aa.angle()));
+    sum.max_rate_error_norm = std::max(sum.max_rate_error_norm, w_rel.norm());
+    for (int i = 0; i < 3; ++i) {
+      sum.max_attitude_error[i] = std::max(sum.max_attitude_error[i], std::abs(row.euler_231[i]));
+      sum.max_rate_error[i] = std::max(sum.max_rate_error[i], std::abs(row.w_RC_C[i]));
+    }
+    sum.max_displacement = std::max(sum.max_displacement, row.displacement);
+    sum.max_dV_along = std::max(sum.max_dV_along, std::abs(row.dV_along));
+    sum.max_dV_cross = std::max(sum.max_dV_cross, std::abs(row.dV_cross));
+    sum.max_wheel_momentum = sum.max_wheel_momentum.cwiseMax(s.h.cwiseAbs());
+    sum.duration = t - t0;
+    if (on_row) on_row(row);
+    return true;
+  };
+
+  double t = t0;
+  PlantVector v = Pack(x);
+  for (long k = 0; k <= n_ticks; ++k) {
+    t = t0 + k * tick;
+    x = Unpack(v, nw);
+    v = Pack(x);  // keep the quaternion on the unit sphere between ticks
+    if (!continuous) {
+      act = command(t, x, &last_cmd);
+      ++updates;
+      sat += act.torque_saturated;
+      dead += act.in_deadband;
+      msat += act.momentum_saturated;
+      sum.max_lost_torque = std::max(sum.max_lost_torque, act.lost_B.norm());
+    }
+    if (k % out_every == 0 && !emit(t, x)) break;
+    if (k == n_ticks) break;
+    if (opt.integrator == Integrator::kRk4) {
+      for (int j = 0; j < n_sub; ++j) {
+        const double tj = t + j * h;
+        if (continuous) {
+          auto f = [&](double ts, const PlantVector& vs) {
+            const PlantState s = Unpack(vs, nw);
+            Eigen::Vector3d cmd;
+            const ActuatorOutput a = command(ts, s, &cmd);
+            return PackRates(PlantDerivative(J_true, J_true_inv, m.spacecraft.wheels.axes_B, s,
+                                             a.tau, env_torque(ts, s)));
+          };
+          v = Rk4Step(f, tj, v, h);
+          Eigen::Vector3d cmd;
+          act = command(tj + h, Unpack(v, nw), &cmd);
+          last_cmd = cmd;
+          ++updates;
+          sat += act.torque_saturated;
+          dead += act.in_deadband;
+          msat += act.momentum_saturated;
+          sum.max_lost_torque = std::max(sum.max_lost_torque, act.lost_B.norm());
+        } else {
+          const WheelVector tau = act.tau;
+          v = Rk4Step([&](double ts, const PlantVector& vs) { return rates(ts, vs, tau); }, tj, v,
+                      h);
+        }
+        ++sum.steps;
+      }
+    } else {
+      DormandPrinceOptions dp;
+      dp.rel_tol = opt.rel_tol;
+      dp.abs_tol = opt.rel_tol * 1e-2;
+      dp.h_initial = std::min(opt.step, tick);
+      dp.h_max = tick;
+      const WheelVector tau = act.tau;
+      auto f = [&](double ts, const PlantVector& vs) -> PlantVector {
+        if (!continuous) return rates(ts, vs, tau);
+        const PlantState s = Unpack(vs, nw);
+        Eigen::Vector3d cmd;
+        const ActuatorOutput a = command(ts, s, &cmd);
+        return PackRates(PlantDerivative(J_true, J_true_inv, m.spacecraft.wheels.axes_B, s, a.tau,
+                                         env_torque(ts, s)));
+      };
+      const auto res = IntegrateDormandPrince(f, t, v, t + tick, dp);
+      v = res.x;
+      sum.steps += res.accepted_steps;
+      sum.rejected_steps += res.rejected_steps;
+    }
+  }
+  if (updates > 0) {
+    sum.saturated_fraction = static_cast<double>(sat) / updates;
+    sum.deadband_fraction = static_cast<double>(dead) / updates;
+    sum.momentum_saturated_fraction = static_cast<double>(msat) / updates;
+  }
+  return sum;
+}
+
+}  // namespace acsroute

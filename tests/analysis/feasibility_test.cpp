@@ -1,0 +1,232 @@
+// Tests of the feasibility screen: curvature, torque, momentum, geometry, margins.
+#include "acsroute/analysis/feasibility.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace acsroute {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// A circle on a sphere of radius R: the set of points at angular distance theta from the unit
+/// axis `c`, parameterised by the angle p around the axis. 3D curvature 1/(R sin theta).
+class SmallCircleRoute final : public Route {
+ public:
+  SmallCircleRoute(double R, const Eigen::Vector3d& c, double theta) : R_(R), theta_(theta) {
+    c_ = c.normalized();
+    u_ = c_.unitOrthogonal();
+    v_ = c_.cross(u_);
+  }
+  RouteJet Evaluate(double p) const override {
+    const double s = std::sin(theta_), co = std::cos(theta_);
+    RouteJet j;
+    const Eigen::Vector3d a = u_ * std::cos(p) + v_ * std::sin(p);   // d^0
+    const Eigen::Vector3d b = -u_ * std::sin(p) + v_ * std::cos(p);  // d^1
+    j.c[0] = R_ * (co * c_ + s * a);
+    j.c[1] = R_ * s * b;
+    j.c[2] = -R_ * s * a / 2.0;
+    j.c[3] = -R_ * s * b / 6.0;
+    return j;
+  }
+  double p_begin() const override { return 0; }
+  double p_end() const override { return 6; }
+  std::string Describe() const override { return "small circle"; }
+
+ private:
+  double R_, theta_;
+  Eigen::Vector3d c_, u_, v_;
+};
+
+TEST(Feasibility, CurvatureOfParallelMeridianAndSmallCircleMatchesClosedForms) {
+  const double R = 6371e3;
+  // A parallel at latitude phi is a circle of radius R cos(phi) about the polar axis.
+  for (double phi : {0.0, 30.0, 60.0, 80.0}) {
+    const SmallCircleRoute parallel(R, Eigen::Vector3d::UnitZ(), (90.0 - phi) * kDeg);
+    for (double p : {0.0, 1.0, 2.5}) {
+      const Eigen::Vector3d k = RouteCurvature_E(parallel, p);
+      // Rounding only: curvature from products of ~1e7 m quantities, relative ~1e-15.
+      EXPECT_NEAR(k.norm(), 1.0 / (R * std::cos(phi * kDeg)), 1e-14 / R) << phi;
+      // kappa = tau x tau' / |tau|^3 is the curvature times the binormal: along the circle's
+      // axis, here the polar axis (sign: the circle runs anticlockwise about +z).
+      EXPECT_GT(k.normalized().z(), 1 - 1e-12);
+    }
+  }
+  // A meridian (paper family with alpha = 0) on a sphere is a great circle: kappa = 1/R.
+  const Ellipsoid sphere{R, 0.0};
+  const PaperRoute meridian(sphere, 0.0, 100, 1000, 0.002, 0.03);
+  for (double p : {0.003, 0.01, 0.025})
+    EXPECT_NEAR(RouteCurvature_E(meridian, p).norm(), 1.0 / R, 1e-14 / R);
+  // A small circle of angular radius 5 deg about an arbitrary axis.
+  const SmallCircleRoute small(R, Eigen::Vector3d(1, 2, 3), 5 * kDeg);
+  EXPECT_NEAR(RouteCurvature_E(small, 0.7).norm(), 1.0 / (R * std::sin(5 * kDeg)), 1e-13 / R);
+}
+
+TEST(Feasibility, OmegaMaxAndBound12WithThePapersNumbers) {
+  // sec. 3.5 with sec. 4's J and M0 = 1e-3 N m: max |J_ii - J_jj| = 0.7 - 0.5 = 0.2 kg m^2.
+  Eigen::Matrix3d J;
+  J << 0.7, 0.002, 0.005, 0.002, 0.579, 0.009, 0.005, 0.009, 0.5;
+  EXPECT_DOUBLE_EQ(OmegaMax(J, 1e-3), std::sqrt(1e-3 / 0.2));
+  // (12): kappa <= f 3 sqrt(3) (omega_max - 2 Omega_E) / (8 rho V). Hand value for rho = 621.755
+  // km (nadir range at r = 7000 km on Krasovsky's equator): 31.176915 * 0.0705648 / 248702
+  // = 8.8459e-6 1/m, i.e. r_curv >= 113 km (not the paper's 1000 km; with rho = 7000 km, the
+  // orbit radius, it would be 1273 km: see docs/paper-reproduction.md).
+  const double b =
+      CurvatureBound(6.0, 0.05, 621755.0, std::sqrt(3.0) / 2, std::sqrt(1e-3 / 0.2), 7.292115e-5);
+  EXPECT_NEAR(
+      b, 6 * 3 * std::sqrt(3.0) * (std::sqrt(1e-3 / 0.2) - 2 * 7.292115e-5) / (8 * 621755.0 * 0.05),
+      1e-20);
+  EXPECT_NEAR(b, 8.8459e-6, 1e-10);                                        // hand value to 5 digits
+  EXPECT_EQ(CurvatureBound(6.0, 0.05, 6e5, 0.8, 1e-4, 7.292115e-5), 0.0);  // omega_max < 2 Omega_E
+  EXPECT_TRUE(std::isinf(OmegaMax(Eigen::Matrix3d::Identity(), 1e-3)));
+}
+
+/// Non-rotating spherical Earth, polar circular orbit, meridian route, V such that the target
+/// stays at nadir: the body rotates at constant w_IB_B = (0, 0, -n) (guidance test).
+struct NadirSetup {
+  EarthModel earth;
+  Orbit orbit = Orbit::Circular(3.986004418e14, 7.0e6, 90 * kDeg, 180 * kDeg, 120 * kDeg);
+  Spacecraft sc;
+  PaperRoute route;
+  ReferenceOptions ro;
+  DisturbanceModel dist;
+  NadirSetup()
+      : route(Ellipsoid{6371e3, 0.0}, 0.0, 100, 1000,
+              PaperRoute::ParameterAtLatitude(100, 60 * kDeg),
+              PaperRoute::ParameterAtLatitude(100, 0.0)) {
+    earth.ellipsoid = {6371e3, 0.0};
+    earth.rotation_rate = 0.0;
+    earth.mu = 3.986004418e14;
+    sc.J_B << 0.7, 0.002, 0.005, 0.002, 0.579, 0.009, 0.005, 0.009, 0.5;
+    sc.camera.image_velocity =
+        sc.camera.focal_length * orbit.mean_motion() * 6371e3 / (7.0e6 - 6371e3);
+    ro.duration = 100;
+    dist.gravity_gradient = false;
+    dist.aerodynamic.enabled = false;
+  }
+  FeasibilityResult Run(const FeasibilityOptions& fo = {}) const {
+    const ReferenceGenerator gen(earth, orbit, sc.camera, route);
+    return CheckFeasibility(gen, ro, sc, dist, fo);
+  }
+};
+
+TEST(Feasibility, NadirPointingTorqueMatchesBodyRotatingAtOrbitalRate) {
+  const NadirSetup s;
+  const FeasibilityResult r = s.Run();
+  const double n = s.orbit.mean_motion();
+  // w = (0, 0, -n), w' = 0: M = w x J w = n^2 (-J23, J13, 0) (products of inertia only).
+  const Eigen::Vector3d M(n * n * 0.009, n * n * 0.005, 0.0);
+  // w is exact to ~1e-12 relative (guidance test), so M to ~1e-12 relative as well.
+  for (std::size_t k = 0; k < r.series.t.size(); ++k) {
+    EXPECT_LT((r.series.rigid_body_torque_B[k].cwiseAbs() - M).norm(), 1e-11 * M.norm());
+    // Zero total momentum: the wheels hold -J w, constant in B, so the motors apply no torque:
+    // the gyroscopic torque w x J w is balanced by w x h exactly.
+    EXPECT_LT(r.series.wheel_torque_B[k].norm(), 1e-11 * M.norm());
+    const Eigen::Vector3d h_expected = -(s.sc.J_B * Eigen::Vector3d(0, 0, -n));
+    EXPECT_LT((r.series.wheel_momentum_B[k] - h_expected).norm(), 1e-11 * h_expected.norm());
+  }
+  EXPECT_TRUE(r.feasible);
+  // The wheel torque is 0, below the min torque all the time: the deadband bites everywhere.
+  EXPECT_DOUBLE_EQ(r.deadband_fraction.x(), 1.0);
+}
+
+TEST(Feasibility, WithoutDisturbancesWheelMomentumIsInitialMomentumMinusBodyMomentum) {
+  // No external torque: H_I is constant, so h_B = R_BI H0 - J w_B at every sample (no build-up).
+  NadirSetup s;
+  s.sc.initial_total_momentum_I = Eigen::Vector3d(1e-3, -2e-3, 5e-4);
+  const FeasibilityResult r = s.Run();
+  const ReferenceGenerator gen(s.earth, s.orbit, s.sc.camera, s.route);
+  ReferenceOptions o = s.ro;
+  o.sample_interval = 1.0;
+  o.step = 1.0;
+  const ReferenceTrajectory traj = SynthesizeReference(gen, o);
+  ASSERT_EQ(traj.samples.size(), r.series.t.size());
+  for (std::size_t k = 0; k < traj.samples.size(); ++k) {
+    const ReferenceSample& x = traj.samples[k];
+    const Eigen::Vector3d h =
+        x.R_IR.transpose() * s.sc.initial_total_momentum_I - s.sc.J_B * x.w_IR_R;
+    EXPECT_LT((r.series.wheel_momentum_B[k] - h).norm(), 1e-15);
+  }
+}
+
+TEST(Feasibility, GravityGradientImpulseAccumulatesInTheWheels) {
+  // Same nadir case with gravity gradient on: the body's attitude is constant in the orbital
+  // frame, so the torque in B is constant (3 n^2 e x J e with e = nadir = body x): the wheels
+  // absorb its impulse, h_B(t) - h_B(0) grows linearly as M t in the rotating body frame only if
+  // M is along the rotation axis; in general |H_I(t) - H0| = |integral R_IB M dt|. Check against
+  // the closed form of that integral for a torque constant in B rotating at rate n about z_B.
+  NadirSetup s;
+  s.dist.gravity_gradient = true;
+  FeasibilityOptions fo;
+  fo.sample_interval = 0.5;
+  fo.step = 0.5;
+  const FeasibilityResult r = s.Run(fo);
+  const double n = s.orbit.mean_motion();
+  const Eigen::Vector3d M = r.series.disturbance_B.front();
+  // r_B = R (1, 0, 0) (boresight at nadir is -r_hat, so r_hat = -x_B): M = 3 n^2 x_B x J x_B.
+  EXPECT_LT(
+      (M - 3 * n * n * Eigen::Vector3d(1, 0, 0).cross(s.sc.J_B * Eigen::Vector3d(1, 0, 0))).norm(),
+      1e-12 * M.norm());
+  // In B the wheel momentum obeys h' = -w x h + M - J w' - w x J w... with h = -J w + R_BI dH:
+  // dH_B := R_BI (H_I - H0) satisfies dH_B' = M - w x dH_B, w = (0, 0, -n): closed form
+  // dH_B(t) = Rz(n t) applied to the integral... evaluate it: for w = -n z, x' = M + n z x x.
+  const double t = r.series.t.back();
+  const double c = std::cos(n * t), sn = std::sin(n * t);
+  // Solution of x' = M + n (z cross x), x(0) = 0: z-part M_z t; xy-part rotates at +n.
+  const Eigen::Vector3d dH((M.x() * sn - M.y() * (1 - c)) / n, (M.y() * sn + M.x() * (1 - c)) / n,
+                           M.z() * t);
+  const Eigen::Vector3d h0 = -(s.sc.J_B * Eigen::Vector3d(0, 0, -n));
+  // Trapezoid on the h = 0.5 s grid integrates a vector rotating at n: error <= t h^2 n^2 |M| / 12
+  // (~1.7e-12 N m s here); factor 2 for the rounding of the sum.
+  const double h = 0.5;
+  EXPECT_LT((r.series.wheel_momentum_B.back() - h0 - dH).norm(),
+            2 * t * h * h * n * n * M.norm() / 12);
+}
+
+TEST(Feasibility, MarginsAndVerdictOnFeasibleMarginalAndInfeasibleWheels) {
+  NadirSetup s;
+  s.dist.gravity_gradient = true;  // a real, small torque demand on the wheels
+  const FeasibilityResult base = s.Run();
+  const double need = base.max_wheel_torque.maxCoeff();
+  ASSERT_GT(need, 0);
+  // Feasible with a 10x torque budget: margin = 10 - 1 = 9 on the binding wheel.
+  s.sc.wheels.max_torque.setConstant(10 * need);
+  s.sc.wheels.min_torque.setConstant(0);
+  FeasibilityResult r = s.Run();
+  EXPECT_TRUE(r.feasible);
+  double min_margin = 1e300;
+  for (const Check& c : r.checks)
+    if (c.name.rfind("torque_", 0) == 0) min_margin = std::min(min_margin, *c.margin);
+  EXPECT_NEAR(min_margin, 9.0, 1e-9);
+  // Marginal: 0.1% above the need passes with margin 1e-3; 0.1% below fails with -1e-3.
+  s.sc.wheels.max_torque.setConstant(1.001 * need);
+  r = s.Run();
+  EXPECT_TRUE(r.feasible);
+  s.sc.wheels.max_torque.setConstant(0.999 * need);
+  r = s.Run();
+  EXPECT_FALSE(r.feasible);
+  ASSERT_FALSE(r.reasons.empty());
+  EXPECT_NE(r.reasons.back().find("must deliver"), std::string::npos) << r.reasons.back();
+}
+
+TEST(Feasibility, GeometryFailureMakesTheVerdictInfeasibleWithRealValues) {
+  NadirSetup s;
+  s.ro.max_off_nadir = 1e-3 * kDeg;  // nadir pointing passes (off-nadir ~1e-12)...
+  EXPECT_TRUE(s.Run().feasible);
+  s.orbit =
+      Orbit::Circular(3.986004418e14, 7.0e6, 90 * kDeg, 180 * kDeg, 119 * kDeg);  // ...1 deg behind
+  const FeasibilityResult r = s.Run();
+  EXPECT_FALSE(r.feasible);
+  ASSERT_TRUE(r.geometry_failure);
+  const Check* off = nullptr;
+  for (const Check& c : r.checks)
+    if (c.name == "off_nadir") off = &c;
+  ASSERT_NE(off, nullptr);
+  EXPECT_FALSE(off->passed);
+  EXPECT_GT(off->value, 1.0);  // degrees, the real angle at the failing point
+  EXPECT_EQ(off->worst_t, 0.0);
+}
+
+}  // namespace
+}  // namespace acsroute

@@ -1,0 +1,144 @@
+// Gain tables (gain_table.hpp): sweep parsing and its errors, cell order and patches, rows equal
+// to the pipeline run on the same variant, independence from the thread count, output keys.
+#include "acsroute/batch/gain_table.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "acsroute/io/input_error.hpp"
+#include "acsroute/io/scenario.hpp"
+#include "acsroute/pipeline/pipeline.hpp"
+
+namespace acsroute {
+namespace {
+
+const std::string kSrc = ACSROUTE_SOURCE_DIR;
+
+std::filesystem::path WriteSweep(const std::string& name, const nlohmann::json& j) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("acsroute_sweep_" + std::to_string(::getpid()) + name);
+  std::ofstream(p) << j.dump();
+  return p;
+}
+
+nlohmann::json SmallSweep() {
+  return {{"base", kSrc + "/scenarios/paper-l1000.json"},
+          {"confirm", false},
+          {"axes",
+           {{"max_displacement_m", {10, 30}},
+            {"variant",
+             {{"paper", nlohmann::json::object()},
+              {"fast_control", {{"control", {{"rate_Hz", 20}}}}}}}}}};
+}
+
+TEST(GainTable, CellsAreTheProductInOrderWithTheirPatches) {
+  const auto p = WriteSweep("a.json", SmallSweep());
+  const Sweep sw = LoadSweep(p);
+  ASSERT_EQ(sw.axes.size(), 2u);
+  EXPECT_EQ(sw.cells(), 4u);
+  const std::vector<GainRow> rows = RunGainTable(sw, 1);
+  ASSERT_EQ(rows.size(), 4u);
+  // Axes sorted by name (max_displacement_m, variant); the last varies fastest.
+  EXPECT_EQ(rows[0].labels, (std::vector<std::string>{"10", "fast_control"}));
+  EXPECT_EQ(rows[1].labels, (std::vector<std::string>{"10", "paper"}));
+  EXPECT_EQ(rows[3].labels, (std::vector<std::string>{"30", "paper"}));
+  // Row 3 must be exactly the pipeline on the patched scenario.
+  nlohmann::json doc = ReadJsonFile(kSrc + "/scenarios/paper-l1000.json");
+  doc["targets"]["max_displacement_m"] = 30;
+  const Scenario sc = ParseScenario(doc, "x", kSrc + "/scenarios");
+  PipelineOptions po;
+  po.force_tune = true;
+  po.confirm = false;
+  const PipelineResult r = RunPipeline(sc, po);
+  ASSERT_TRUE(rows[3].ok) << rows[3].error;
+  EXPECT_EQ(rows[3].k_a, r.tuning->k_a);
+  EXPECT_EQ(rows[3].k_omega, r.tuning->k_omega);
+  // A looser pointing target gives softer gains.
+  EXPECT_LT(rows[3].k_a, rows[1].k_a);
+  EXPECT_TRUE(std::isnan(rows[3].sim_displacement));  // confirm: false
+  std::filesystem::remove(p);
+}
+
+TEST(GainTable, ResultsDoNotDependOnTheThreadCount) {
+  const auto p = WriteSweep("b.json", SmallSweep());
+  const Sweep sw = LoadSweep(p);
+  const auto one = RunGainTable(sw, 1), two = RunGainTable(sw, 2);
+  EXPECT_EQ(GainTableCsv(sw, one), GainTableCsv(sw, two));
+  std::filesystem::remove(p);
+}
+
+TEST(GainTable, FailingCellGivesAnErrorRowAndTheOthersGoOn) {
+  nlohmann::json j = SmallSweep();
+  j["axes"]["variant"]["broken"] = {{"satellite", {{"wheels", {{"max_torque_Nm", -1}}}}}};
+  const auto p = WriteSweep("c.json", j);
+  const std::vector<GainRow> rows = RunGainTable(LoadSweep(p), 1);
+  ASSERT_EQ(rows.size(), 6u);
+  int errors = 0;
+  for (const GainRow& r : rows) {
+    if (r.labels[1] == "broken") {
+      EXPECT_FALSE(r.ok);
+      EXPECT_NE(r.error.find("satellite.wheels.max_torque_Nm"), std::string::npos) << r.error;
+      ++errors;
+    } else {
+      EXPECT_TRUE(r.ok) << r.error;
+    }
+  }
+  EXPECT_EQ(errors, 2);
+  const std::string csv = GainTableCsv(LoadSweep(p), rows);
+  EXPECT_NE(csv.find(",error,"), std::string::npos);
+  std::filesystem::remove(p);
+}
+
+TEST(GainTable, BadSweepFilesNameThePathAndWhatWasExpected) {
+  auto expect_error = [](const nlohmann::json& j, const std::string& needle) {
+    const auto p = WriteSweep("d.json", j);
+    try {
+      LoadSweep(p);
+      ADD_FAILURE() << "accepted: " << j.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(p);
+  };
+  nlohmann::json j = SmallSweep();
+  j["axes"]["max_displacement_m"] = {10, "x"};
+  expect_error(j, "axes.max_displacement_m[1]");
+  j = SmallSweep();
+  j["axes"]["mass_kg"] = {1, 2};
+  expect_error(j, "shorthand axis name");
+  j = SmallSweep();
+  j.erase("base");
+  expect_error(j, "base");
+  j = SmallSweep();
+  j["axes"] = nlohmann::json::object();
+  expect_error(j, "non-empty object");
+}
+
+TEST(GainTable, CsvHeaderHasStableKeysWithUnits) {
+  const auto p = WriteSweep("e.json", SmallSweep());
+  const Sweep sw = LoadSweep(p);
+  const std::string csv = GainTableCsv(sw, {});
+  for (const char* k :
+       {"cell,max_displacement_m,variant,verdict,k_a_Nm,k_omega_Nms", "natural_frequency_min_rad_s",
+        "damping_ratio_min", "predicted_max_displacement_m", "margin_displacement", "solvers_agree",
+        "simulated_max_displacement_m", "simulated_within_bounds,error"})
+    EXPECT_NE(csv.find(k), std::string::npos) << k;
+  std::filesystem::remove(p);
+}
+
+}  // namespace
+}  // namespace acsroute
+
+namespace acsroute {
+namespace {
+
+TEST(GainTable, ShippedExampleSweepLoads) {
+  const Sweep sw = LoadSweep(kSrc + "/scenarios/gains-example.json");
+  EXPECT_EQ(sw.cells(), 108u);
+  EXPECT_TRUE(sw.confirm);
+}
+
+}  // namespace
+}  // namespace acsroute

@@ -1,0 +1,825 @@
+// Scenario loader: one test per validation rule, checking the exact message (messages are part
+// of the interface), plus a round trip of complete scenarios into SI units and radians.
+
+#include "acsroute/io/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "acsroute/io/input_error.hpp"
+
+namespace acsroute {
+namespace {
+
+using nlohmann::json;
+
+const std::filesystem::path kData = std::filesystem::path(ACSROUTE_SOURCE_DIR) / "tests/data";
+const std::filesystem::path kScenarioDir = kData / "scenario";
+
+// A complete valid scenario (the paper's sec. 4 mission); tests break one thing at a time.
+json ValidDoc() {
+  return json::parse(R"({
+    "name": "unit",
+    "orbit": {"type": "circular", "radius_m": 7000000, "inclination_deg": 90,
+              "raan_deg": 180, "arg_latitude_deg": 120},
+    "satellite": {
+      "inertia_kg_m2": [[0.7, 0.002, 0.005], [0.002, 0.579, 0.009], [0.005, 0.009, 0.5]],
+      "camera": {"focal_length_m": 6, "image_velocity_m_s": 0.05},
+      "wheels": {"max_torque_Nm": 1e-3, "min_torque_Nm": 1e-7, "max_momentum_Nms": 0.05}
+    },
+    "route": {"type": "paper", "alpha_rad": 0.05, "k": 100, "l": 1000,
+              "start_latitude_deg": 60}
+  })");
+}
+
+Scenario Parse(const json& doc) { return ParseScenario(doc, "paper.json", kScenarioDir); }
+
+// The InputError of parsing `doc` (fails the test if it parses).
+struct Caught {
+  std::string what, path;
+};
+Caught ErrorOf(const json& doc) {
+  try {
+    Parse(doc);
+  } catch (const InputError& e) {
+    return {e.what(), e.json_path()};
+  }
+  ADD_FAILURE() << "expected an InputError for " << doc.dump();
+  return {};
+}
+Caught LoadErrorOf(const std::filesystem::path& path) {
+  try {
+    LoadScenario(path);
+  } catch (const InputError& e) {
+    return {e.what(), e.json_path()};
+  }
+  ADD_FAILURE() << "expected an InputError loading " << path;
+  return {};
+}
+
+constexpr double kDeg = M_PI / 180.0;
+
+// ---------------------------------------------------------------------------------------------
+// Valid scenarios.
+
+TEST(ScenarioTest, LoadsPaperScenarioInSiUnitsAndRadians) {
+  const auto path = kScenarioDir / "paper.json";
+  const Scenario s = LoadScenario(path);
+  EXPECT_EQ(s.name, "paper-sec4");
+  EXPECT_EQ(s.source, path.string());
+  EXPECT_NE(s.description.find("sec. 4"), std::string::npos);
+  // Krasovsky 1940, the paper's ellipsoid.
+  EXPECT_EQ(s.mission.earth.ellipsoid.a, 6378245.0);
+  EXPECT_EQ(s.mission.earth.ellipsoid.flattening, 1.0 / 298.3);
+  EXPECT_EQ(s.mission.earth.mu, 3.986004418e14);
+  EXPECT_EQ(s.mission.earth.rotation_rate, 7.292115e-5);
+  EXPECT_EQ(s.mission.earth.greenwich_angle_t0, 0.0);
+  // Orbit: degrees became radians; a circle has e = 0 and M(0) = u(0).
+  const KeplerElements& el = s.mission.orbit.elements();
+  EXPECT_EQ(el.semi_major_axis, 7.0e6);
+  EXPECT_EQ(el.eccentricity, 0.0);
+  EXPECT_DOUBLE_EQ(el.inclination, M_PI / 2);
+  EXPECT_DOUBLE_EQ(el.raan, M_PI);
+  EXPECT_DOUBLE_EQ(el.mean_anomaly, 2 * M_PI / 3);
+  // raan 180 deg, i = 90 deg, u = 120 deg: over latitude 60 deg, longitude 0, heading south.
+  const OrbitState st = s.mission.orbit.StateAt(0.0);
+  EXPECT_NEAR(std::asin(st.p_IoS_I.z() / st.p_IoS_I.norm()), 60 * kDeg, 1e-12);
+  EXPECT_NEAR(st.p_IoS_I.y(), 0.0, 1e-6);
+  EXPECT_LT(st.v_IoS_I.z(), 0.0);
+  // Satellite.
+  Eigen::Matrix3d J;
+  J << 0.7, 0.002, 0.005, 0.002, 0.579, 0.009, 0.005, 0.009, 0.5;
+  EXPECT_EQ(s.mission.spacecraft.J_B, J);
+  EXPECT_EQ(s.mission.spacecraft.camera.focal_length, 6.0);
+  EXPECT_EQ(s.mission.spacecraft.camera.image_velocity, 0.05);
+  EXPECT_EQ(s.mission.spacecraft.camera.R_BC, Eigen::Matrix3d::Identity());
+  EXPECT_EQ(s.mission.spacecraft.wheels.max_torque, WheelVector::Constant(3, 1e-3));
+  EXPECT_EQ(s.mission.spacecraft.wheels.min_torque, WheelVector::Constant(3, 1e-7));
+  EXPECT_EQ(s.mission.spacecraft.wheels.max_momentum, WheelVector::Constant(3, 0.05));
+  // Route: p from the geocentric latitudes, p = (pi/2 - phi) / k.
+  ASSERT_NE(s.mission.route, nullptr);
+  EXPECT_DOUBLE_EQ(s.mission.route->p_begin(), (M_PI / 2 - 60 * kDeg) / 100);
+  EXPECT_DOUBLE_EQ(s.mission.route->p_end(), (M_PI / 2 + 60 * kDeg) / 100);
+  const Eigen::Vector3d p0 = s.mission.route->Evaluate(s.mission.route->p_begin()).c[0];
+  EXPECT_NEAR(std::atan2(p0.z(), p0.head<2>().norm()), 60 * kDeg, 1e-12);
+  // Imaging and limits, and the options handed to the reference synthesis.
+  const ReferenceOptions o = s.reference_options();
+  EXPECT_EQ(o.t_start, 0.0);
+  EXPECT_EQ(o.duration, 60.0);
+  EXPECT_EQ(o.sample_interval, 0.1);
+  EXPECT_EQ(o.step, 0.05);
+  EXPECT_DOUBLE_EQ(o.max_off_nadir, M_PI / 4);
+  EXPECT_DOUBLE_EQ(o.min_sin_zeta, std::sqrt(3.0) / 2);
+  EXPECT_NO_THROW(o.Validate());
+  // No control section: gains are not given (a later tune chooses them).
+  EXPECT_FALSE(s.mission.control_gains_given);
+  EXPECT_EQ(s.mission.spacecraft.wheels.size(), 3);
+}
+
+TEST(ScenarioTest, ShippedExampleScenariosLoad) {
+  const auto dir = std::filesystem::path(ACSROUTE_SOURCE_DIR) / "scenarios";
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    // Sweep files of `acsroute gains` (a "base" scenario and "axes") live beside the scenarios;
+    // their own loader is tested in gain_table_test.cpp.
+    if (ReadJsonFile(entry.path()).contains("axes")) continue;
+    EXPECT_NO_THROW(LoadScenario(entry.path())) << entry.path();
+    ++n;
+  }
+  EXPECT_GT(n, 0);
+}
+
+TEST(ScenarioTest, DefaultsWhenOptionalSectionsAreAbsent) {
+  const Scenario s = Parse(ValidDoc());
+  EXPECT_EQ(s.mission.earth.ellipsoid.a, 6378245.0);  // Krasovsky 1940 by default
+  EXPECT_EQ(s.mission.imaging.start, 0.0);
+  EXPECT_TRUE(std::isnan(s.mission.imaging.duration));  // until the route ends
+  EXPECT_EQ(s.mission.imaging.sample_interval, 0.1);
+  EXPECT_EQ(s.mission.imaging.step, 0.1);
+  EXPECT_DOUBLE_EQ(s.mission.limits.max_off_nadir, M_PI / 4);
+  EXPECT_DOUBLE_EQ(s.mission.limits.min_sin_zeta, std::sqrt(3.0) / 2);
+  EXPECT_DOUBLE_EQ(s.mission.route->p_end(),
+                   (M_PI / 2 + 89 * kDeg) / 100);  // end_latitude_deg = -89
+  EXPECT_EQ(s.description, "");
+}
+
+TEST(ScenarioTest, NameDefaultsToFileStem) {
+  json doc = ValidDoc();
+  doc.erase("name");
+  EXPECT_EQ(ParseScenario(doc, "dir/my_pass.json", ".").name, "my_pass");
+}
+
+TEST(ScenarioTest, StepDefaultsToSampleIntervalWhenFiner) {
+  json doc = ValidDoc();
+  doc["imaging"] = {{"sample_interval_s", 0.04}};
+  EXPECT_EQ(Parse(doc).mission.imaging.step, 0.04);
+}
+
+TEST(ScenarioTest, Wgs84AndCustomEarth) {
+  json doc = ValidDoc();
+  doc["earth"] = {{"model", "wgs84"}, {"greenwich_angle_deg", 90}};
+  Scenario s = Parse(doc);
+  EXPECT_EQ(s.mission.earth.ellipsoid.a, 6378137.0);
+  EXPECT_EQ(s.mission.earth.ellipsoid.flattening, 1.0 / 298.257223563);
+  EXPECT_DOUBLE_EQ(s.mission.earth.greenwich_angle_t0, M_PI / 2);
+
+  doc["earth"] = {{"model", "custom"}, {"semi_major_axis_m", 6371000}, {"flattening", 0}};
+  s = Parse(doc);
+  EXPECT_EQ(s.mission.earth.ellipsoid.a, 6371000.0);
+  EXPECT_EQ(s.mission.earth.ellipsoid.flattening, 0.0);
+
+  doc["earth"] = {{"model", "custom"}, {"semi_major_axis_m", 6378000}, {"inverse_flattening", 300}};
+  EXPECT_EQ(Parse(doc).mission.earth.ellipsoid.flattening, 1.0 / 300);
+}
+
+TEST(ScenarioTest, AltitudeIsAboveTheEquatorialRadius) {
+  json doc = ValidDoc();
+  doc["orbit"].erase("radius_m");
+  doc["orbit"]["altitude_m"] = 621755;
+  EXPECT_EQ(Parse(doc).mission.orbit.elements().semi_major_axis, 6378245.0 + 621755.0);
+}
+
+TEST(ScenarioTest, KeplerianTrueAnomalyConvertedToMean) {
+  json doc = ValidDoc();
+  doc["orbit"] = {{"type", "keplerian"},   {"semi_major_axis_m", 7.2e6},
+                  {"eccentricity", 0.1},   {"inclination_deg", 0},
+                  {"raan_deg", 0},         {"arg_perigee_deg", 0},
+                  {"true_anomaly_deg", 90}};
+  const Scenario s = Parse(doc);
+  // Closed form at nu = 90 deg: cos E = e, sin E = sqrt(1 - e^2), M = E - e sin E.
+  const double e = 0.1, E = std::acos(e);
+  EXPECT_NEAR(s.mission.orbit.elements().mean_anomaly, E - e * std::sin(E), 1e-15);
+  // Independent check through the orbit itself: the satellite sits on the semi-latus rectum.
+  const Eigen::Vector3d r = s.mission.orbit.StateAt(0.0).p_IoS_I;
+  EXPECT_NEAR(std::atan2(r.y(), r.x()), M_PI / 2, 1e-12);
+  EXPECT_NEAR(r.norm(), 7.2e6 * (1 - e * e), 1e-6);
+
+  doc["orbit"].erase("true_anomaly_deg");
+  doc["orbit"]["mean_anomaly_deg"] = 45;
+  EXPECT_DOUBLE_EQ(Parse(doc).mission.orbit.elements().mean_anomaly, M_PI / 4);
+}
+
+TEST(ScenarioTest, QuaternionCameraMountIsWxyz) {
+  json doc = ValidDoc();
+  // 90 deg about body z: the boresight x_C lies along y_B.
+  doc["satellite"]["camera"]["q_BC_wxyz"] = {std::sqrt(0.5), 0, 0, std::sqrt(0.5)};
+  const Eigen::Matrix3d R = Parse(doc).mission.spacecraft.camera.R_BC;
+  EXPECT_TRUE(R.col(0).isApprox(Eigen::Vector3d::UnitY(), 1e-15));
+  EXPECT_TRUE(R.col(1).isApprox(-Eigen::Vector3d::UnitX(), 1e-15));
+}
+
+TEST(ScenarioTest, RotationMatrixCameraMountIsRowMajor) {
+  json doc = ValidDoc();
+  doc["satellite"]["camera"]["R_BC"] = {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}};
+  const Eigen::Matrix3d R = Parse(doc).mission.spacecraft.camera.R_BC;
+  EXPECT_EQ(R(0, 1), -1.0);
+  EXPECT_EQ(R.col(0), Eigen::Vector3d::UnitY());
+}
+
+TEST(ScenarioTest, WaypointRouteIsLatitudeFirst) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "waypoints"}, {"points_deg", {{60, 30}, {60.5, 30.5}, {61, 31}}}};
+  const Scenario s = Parse(doc);
+  const Eigen::Vector3d expected =
+      GeodeticToCartesian(s.mission.earth.ellipsoid, Geodetic{60 * kDeg, 30 * kDeg, 0.0});
+  EXPECT_LT((s.mission.route->Evaluate(s.mission.route->p_begin()).c[0] - expected).norm(), 1e-6);
+}
+
+TEST(ScenarioTest, GeoJsonRouteResolvesAgainstScenarioDirectory) {
+  const Scenario s = LoadScenario(kScenarioDir / "geojson_route.json");
+  EXPECT_EQ(s.name, "geojson_route");
+  // Longitude first in GeoJSON: [30, 60] is latitude 60, longitude 30.
+  const Eigen::Vector3d expected =
+      GeodeticToCartesian(s.mission.earth.ellipsoid, Geodetic{60 * kDeg, 30 * kDeg, 0.0});
+  EXPECT_LT((s.mission.route->Evaluate(s.mission.route->p_begin()).c[0] - expected).norm(), 1e-6);
+  EXPECT_EQ(s.mission.spacecraft.wheels.min_torque, WheelVector::Zero(3));  // default
+}
+
+TEST(ScenarioTest, GeodesicRoute) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "geodesic"}, {"from_deg", {60, 30}}, {"to_deg", {50, 31}}};
+  const Scenario s = Parse(doc);
+  const Eigen::Vector3d to =
+      GeodeticToCartesian(s.mission.earth.ellipsoid, Geodetic{50 * kDeg, 31 * kDeg, 0.0});
+  // The shooting solves the boundary-value problem; 1 mm at the far end is ample for a planner.
+  EXPECT_LT((s.mission.route->Evaluate(s.mission.route->p_end()).c[0] - to).norm(), 1e-3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// JSON text.
+
+TEST(ScenarioTest, MissingFileCannotOpen) {
+  const auto path = kScenarioDir / "no_such_file.json";
+  const Caught c = LoadErrorOf(path);
+  EXPECT_EQ(c.what, path.string() + ": cannot open file");
+  EXPECT_EQ(c.path, "");
+}
+
+TEST(ScenarioTest, InvalidJsonSyntaxReportsLineAndColumn) {
+  const auto path = kScenarioDir / "syntax_error.json";
+  const Caught c = LoadErrorOf(path);
+  // The trailing comma of line 4 is noticed at the '}' in line 5, column 3.
+  EXPECT_EQ(c.what, path.string() +
+                        ": invalid JSON at line 5, column 3: syntax error while parsing object "
+                        "key - unexpected '}'; expected string literal");
+}
+
+TEST(ScenarioTest, JsonColumnCountsCharactersNotBytes) {
+  // Lines: the error is on the second line.
+  try {
+    ParseJsonText("{\"name\": \"é\",\n \"x\": nope}", "t.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).substr(0, 44), "t.json: invalid JSON at line 2, column 8: sy");
+  }
+  // "ü" is two bytes in UTF-8 but one column: '@' is byte 16, column 15.
+  try {
+    ParseJsonText("{\"ü\": 1, \"a\": @}", "t.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).substr(0, 42), "t.json: invalid JSON at line 1, column 15:");
+  }
+  // A byte-order mark is skipped by the parser and is not a column either.
+  try {
+    ParseJsonText("\xEF\xBB\xBF{\"a\": @}", "t.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).substr(0, 41), "t.json: invalid JSON at line 1, column 7:");
+  }
+}
+
+TEST(ScenarioTest, UnexpectedEndOfInput) {
+  try {
+    ParseJsonText("{\n", "t.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "t.json: invalid JSON at line 2, column 1: syntax error while parsing object key - "
+              "unexpected end of input; expected string literal");
+  }
+}
+
+TEST(ScenarioTest, DuplicateKeyRejected) {
+  try {
+    ParseJsonText(R"({"satellite": {"camera": {"focal_length_m": 6, "focal_length_m": 7}}})",
+                  "t.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "t.json: satellite.camera: duplicate key 'focal_length_m'");
+    EXPECT_EQ(e.json_path(), "satellite.camera");
+  }
+  try {
+    ParseJsonText(R"({"a": [1, {"b": 1}, {"c": [0, {"d": 1, "d": 2}]}]})", "t.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "t.json: a[2].c[1]: duplicate key 'd'");
+  }
+  // The same key in sibling objects is fine.
+  EXPECT_NO_THROW(ParseJsonText(R"([{"a": 1}, {"a": 2}])", "t.json"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// One rule each.
+
+TEST(ScenarioTest, TopLevelMustBeAnObject) {
+  EXPECT_EQ(ErrorOf(json::array({1, 2})).what,
+            "paper.json: expected an object, found an array [1,2]");
+}
+
+TEST(ScenarioTest, WrongTypeNamesTheValueFound) {
+  json doc = ValidDoc();
+  doc["satellite"]["camera"]["focal_length_m"] = "6";
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.what,
+            "paper.json: satellite.camera.focal_length_m: expected a number, found a string \"6\"");
+  EXPECT_EQ(c.path, "satellite.camera.focal_length_m");
+
+  doc = ValidDoc();
+  doc["satellite"]["camera"] = true;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.camera: expected an object, found a boolean true");
+  doc = ValidDoc();
+  doc["name"] = 5;
+  EXPECT_EQ(ErrorOf(doc).what, "paper.json: name: expected a string, found a number 5");
+}
+
+TEST(ScenarioTest, MissingRequiredKey) {
+  json doc = ValidDoc();
+  doc["satellite"]["camera"].erase("focal_length_m");
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(
+      c.what,
+      "paper.json: satellite.camera: expected key 'focal_length_m' (required), found nothing");
+  EXPECT_EQ(c.path, "satellite.camera");
+
+  doc = ValidDoc();
+  doc.erase("orbit");
+  EXPECT_EQ(ErrorOf(doc).what, "paper.json: expected key 'orbit' (required), found nothing");
+}
+
+TEST(ScenarioTest, UnknownKeySuggestsClosestValidKey) {
+  json doc = ValidDoc();
+  doc["satellite"]["camera"].erase("focal_length_m");
+  doc["satellite"]["camera"]["focal_lenght_m"] = 6;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.camera: unknown key 'focal_lenght_m' (did you mean "
+            "'focal_length_m'?)");
+  doc = ValidDoc();
+  doc["orbit"]["Inclination_deg"] = 3;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: orbit: unknown key 'Inclination_deg' (did you mean 'inclination_deg'?)");
+}
+
+TEST(ScenarioTest, UnknownKeyWithoutCloseMatchListsValidKeys) {
+  json doc = ValidDoc();
+  doc["limits"] = {{"wobble", 1}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: limits: unknown key 'wobble' (valid keys: 'max_off_nadir_deg', "
+            "'min_sin_zeta')");
+}
+
+TEST(ScenarioTest, KeyOfAnotherVariantIsRejected) {
+  json doc = ValidDoc();
+  doc["orbit"]["eccentricity"] = 0.01;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: orbit: key 'eccentricity' does not apply to \"type\": \"circular\" "
+            "(valid keys: 'type', 'radius_m', 'altitude_m', 'inclination_deg', 'raan_deg', "
+            "'arg_latitude_deg')");
+  doc = ValidDoc();
+  doc["earth"] = {{"model", "wgs84"}, {"semi_major_axis_m", 6.4e6}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: earth: key 'semi_major_axis_m' does not apply to \"model\": \"wgs84\" "
+            "(only to \"custom\") (valid keys: 'model', 'mu_m3_s2', 'rotation_rate_rad_s', "
+            "'greenwich_angle_deg')");
+}
+
+TEST(ScenarioTest, UnknownChoiceSuggestsClosest) {
+  json doc = ValidDoc();
+  doc["earth"] = {{"model", "wgs-84"}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: earth.model: expected one of \"krasovsky1940\", \"wgs84\", \"custom\", "
+            "found \"wgs-84\" (did you mean \"wgs84\"?)");
+}
+
+TEST(ScenarioTest, NonFiniteNumberRejected) {
+  json doc = ValidDoc();
+  doc["orbit"]["inclination_deg"] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: orbit.inclination_deg: expected a finite number, found nan");
+  doc = ValidDoc();
+  doc["satellite"]["inertia_kg_m2"][1][2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.inertia_kg_m2[1][2]: expected a finite number, found inf");
+}
+
+TEST(ScenarioTest, OutOfRangeNumber) {
+  json doc = ValidDoc();
+  doc["limits"] = {{"max_off_nadir_deg", 95}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: limits.max_off_nadir_deg: expected a number in (0, 90), found 95");
+  doc["limits"] = {{"min_sin_zeta", 0}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: limits.min_sin_zeta: expected a number in (0, 1], found 0");
+  doc = ValidDoc();
+  doc["orbit"] = {{"type", "keplerian"},
+                  {"semi_major_axis_m", 7e6},
+                  {"eccentricity", 1},
+                  {"inclination_deg", 0},
+                  {"mean_anomaly_deg", 0}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: orbit.eccentricity: expected a number in [0, 1), found 1");
+  doc = ValidDoc();
+  doc["imaging"] = {{"duration_s", 0}};
+  EXPECT_EQ(ErrorOf(doc).what, "paper.json: imaging.duration_s: expected a number > 0, found 0");
+  doc = ValidDoc();
+  doc["satellite"]["wheels"]["max_momentum_Nms"] = -0.05;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.wheels.max_momentum_Nms: expected a number > 0, found -0.05");
+}
+
+TEST(ScenarioTest, MinTorqueMustBeBelowMaxTorque) {
+  json doc = ValidDoc();
+  doc["satellite"]["wheels"]["min_torque_Nm"] = 1e-3;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.wheels.min_torque_Nm: expected a number in [0, 0.001), found "
+            "0.001");
+}
+
+TEST(ScenarioTest, StepMustNotExceedSampleInterval) {
+  json doc = ValidDoc();
+  doc["imaging"] = {{"sample_interval_s", 0.1}, {"step_s", 0.2}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: imaging.step_s: expected a number > 0 and <= sample_interval_s = 0.1, "
+            "found 0.2");
+}
+
+TEST(ScenarioTest, FocalLengthMustBePositive) {
+  json doc = ValidDoc();
+  doc["satellite"]["camera"]["focal_length_m"] = -6;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.camera.focal_length_m: expected a number > 0, found -6");
+  doc["satellite"]["camera"]["focal_length_m"] = 0;
+  EXPECT_EQ(ErrorOf(doc).path, "satellite.camera.focal_length_m");
+}
+
+TEST(ScenarioTest, ImageVelocityMustBePositive) {
+  json doc = ValidDoc();
+  doc["satellite"]["camera"]["image_velocity_m_s"] = 0;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.camera.image_velocity_m_s: expected a number > 0, found 0");
+}
+
+TEST(ScenarioTest, InertiaMustBeSymmetric) {
+  json doc = ValidDoc();
+  doc["satellite"]["inertia_kg_m2"][1][0] = 0.003;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.inertia_kg_m2: expected a symmetric matrix (to a relative "
+            "1e-9), found [0][1] = 0.002 but [1][0] = 0.003");
+  // Rounding-level asymmetry passes and is symmetrised.
+  doc["satellite"]["inertia_kg_m2"][1][0] = 0.002 * (1 + 1e-12);
+  const Eigen::Matrix3d J = Parse(doc).mission.spacecraft.J_B;
+  EXPECT_EQ(J(0, 1), J(1, 0));
+}
+
+TEST(ScenarioTest, InertiaMustBePositiveDefinite) {
+  json doc = ValidDoc();
+  doc["satellite"]["inertia_kg_m2"] = {{0.7, 0, 0}, {0, -0.5, 0}, {0, 0, 0.5}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.inertia_kg_m2: expected a positive definite matrix, found "
+            "principal moments -0.5, 0.5, 0.7 kg m^2");
+}
+
+TEST(ScenarioTest, InertiaMustSatisfyTriangleInequality) {
+  json doc = ValidDoc();
+  doc["satellite"]["inertia_kg_m2"] = {{0.2, 0, 0}, {0, 0.3, 0}, {0, 0, 0.6}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.inertia_kg_m2: expected principal moments satisfying the "
+            "triangle inequality J_ii <= J_jj + J_kk, found J_3 = 0.6 > J_1 + J_2 = 0.5 "
+            "(principal moments 0.2, 0.3, 0.6 kg m^2)");
+  // A thin plate, J_3 = J_1 + J_2, is physical.
+  doc["satellite"]["inertia_kg_m2"] = {{0.2, 0, 0}, {0, 0.3, 0}, {0, 0, 0.5}};
+  EXPECT_NO_THROW(Parse(doc));
+}
+
+TEST(ScenarioTest, InertiaMustBeThreeByThree) {
+  json doc = ValidDoc();
+  doc["satellite"]["inertia_kg_m2"] = {{0.7, 0, 0}, {0, 0.5, 0}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.inertia_kg_m2: expected a 3x3 matrix (an array of 3 rows of 3 "
+            "numbers), found an array of 2 elements");
+  doc["satellite"]["inertia_kg_m2"] = {{0.7, 0, 0}, {0, 0.5}, {0, 0, 0.5}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.inertia_kg_m2[1]: expected a matrix row (an array of 3 "
+            "numbers), found an array of 2 elements");
+}
+
+TEST(ScenarioTest, OrbitBelowSurfaceGivesPerigeeAltitude) {
+  json doc = ValidDoc();
+  doc["orbit"]["radius_m"] = 6000000;
+  Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.what,
+            "paper.json: orbit.radius_m: orbit below the surface: perigee altitude -378.245 km "
+            "(perigee radius 6000.000 km < equatorial radius a = 6378.245 km)");
+  EXPECT_EQ(c.path, "orbit.radius_m");
+
+  doc = ValidDoc();
+  doc["orbit"].erase("radius_m");
+  doc["orbit"]["altitude_m"] = -1000;
+  EXPECT_EQ(ErrorOf(doc).path, "orbit.altitude_m");
+
+  doc["orbit"] = {{"type", "keplerian"},
+                  {"semi_major_axis_m", 7e6},
+                  {"eccentricity", 0.1},
+                  {"inclination_deg", 0},
+                  {"mean_anomaly_deg", 0}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: orbit: orbit below the surface: perigee altitude -78.245 km (perigee "
+            "radius 6300.000 km < equatorial radius a = 6378.245 km)");
+}
+
+TEST(ScenarioTest, RadiusAndAltitudeAreExclusive) {
+  json doc = ValidDoc();
+  doc["orbit"]["altitude_m"] = 600000;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: orbit: expected exactly one of 'radius_m' and 'altitude_m', found both");
+  doc["orbit"].erase("altitude_m");
+  doc["orbit"].erase("radius_m");
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: orbit: expected exactly one of 'radius_m' and 'altitude_m', found "
+            "neither");
+}
+
+TEST(ScenarioTest, MeanAndTrueAnomalyAreExclusive) {
+  json doc = ValidDoc();
+  doc["orbit"] = {{"type", "keplerian"},  {"semi_major_axis_m", 7e6}, {"eccentricity", 0},
+                  {"inclination_deg", 0}, {"mean_anomaly_deg", 0},    {"true_anomaly_deg", 0}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: orbit: expected exactly one of 'mean_anomaly_deg' and "
+            "'true_anomaly_deg', found both");
+}
+
+TEST(ScenarioTest, CustomEarthNeedsExactlyOneFlattening) {
+  json doc = ValidDoc();
+  doc["earth"] = {{"model", "custom"}, {"semi_major_axis_m", 6378000}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: earth: expected exactly one of 'inverse_flattening' and 'flattening', "
+            "found neither");
+}
+
+TEST(ScenarioTest, RBCAndQuaternionAreExclusive) {
+  json doc = ValidDoc();
+  doc["satellite"]["camera"]["R_BC"] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  doc["satellite"]["camera"]["q_BC_wxyz"] = {1, 0, 0, 0};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.camera: expected at most one of 'R_BC' and 'q_BC_wxyz', found "
+            "both");
+}
+
+TEST(ScenarioTest, RBCMustBeARotation) {
+  json doc = ValidDoc();
+  doc["satellite"]["camera"]["R_BC"] = {{1, 0, 0}, {0, 1, 0}, {0, 0.01, 1}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.camera.R_BC: expected an orthonormal matrix (|R^T R - I| <= "
+            "1e-9), found max |R^T R - I| = 0.01");
+  doc["satellite"]["camera"]["R_BC"] = {{1, 0, 0}, {0, 1, 0}, {0, 0, -1}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.camera.R_BC: expected a rotation (determinant +1), found "
+            "determinant -1 (a reflection)");
+}
+
+TEST(ScenarioTest, QuaternionMustBeUnit) {
+  json doc = ValidDoc();
+  doc["satellite"]["camera"]["q_BC_wxyz"] = {1, 0, 0, 0.1};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.camera.q_BC_wxyz: expected a unit quaternion [w, x, y, z] "
+            "(norm within 1e-6 of 1), found norm 1.00498756");
+  doc["satellite"]["camera"]["q_BC_wxyz"] = {1, 0, 0};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.camera.q_BC_wxyz: expected a unit quaternion [w, x, y, z] (an "
+            "array of 4 numbers), found an array of 3 elements");
+}
+
+TEST(ScenarioTest, PaperRouteStartMustBeNorthOfEnd) {
+  json doc = ValidDoc();
+  doc["route"]["end_latitude_deg"] = 70;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: route.end_latitude_deg: expected a latitude below start_latitude_deg = "
+            "60 (the paper's route runs from north to south), found 70");
+  doc["route"]["start_latitude_deg"] = 90;
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: route.start_latitude_deg: expected a number in (-90, 90), found 90");
+}
+
+TEST(ScenarioTest, FewerThanThreeWaypoints) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "waypoints"}, {"points_deg", {{60, 30}, {61, 31}}}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.what, "paper.json: route.points_deg: expected at least 3 waypoints, found 2");
+  EXPECT_EQ(c.path, "route.points_deg");
+}
+
+TEST(ScenarioTest, WaypointLatitudeOutOfRangeHintsOrder) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "waypoints"}, {"points_deg", {{60, 30}, {61, 31}, {30, 195}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: route.points_deg[2][1]: expected a longitude in [-180, 180], found 195");
+  doc["route"]["points_deg"][2] = {95, 30};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: route.points_deg[2][0]: expected a latitude in [-90, 90], found 95 "
+            "(points are [latitude, longitude], latitude first)");
+}
+
+TEST(ScenarioTest, SplineRejectionReportedAtPointsPath) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "waypoints"}, {"points_deg", {{60, 30}, {60, 30}, {61, 31}}}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "route.points_deg");
+  EXPECT_EQ(c.what.rfind("paper.json: route.points_deg: ", 0), 0u) << c.what;
+}
+
+TEST(ScenarioTest, GeodesicRejectionReportedAtRoute) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "geodesic"}, {"from_deg", {60, 30}}, {"to_deg", {60, 30}}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "route");
+  EXPECT_EQ(c.what.rfind("paper.json: route: ", 0), 0u) << c.what;
+}
+
+TEST(ScenarioTest, RouteFileMissing) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "geojson"}, {"file", "routes/nowhere.geojson"}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.what, "paper.json: route.file: " +
+                        (kScenarioDir / "routes/nowhere.geojson").string() + ": cannot open file");
+  EXPECT_EQ(c.path, "route.file");
+}
+
+TEST(ScenarioTest, RouteFileMalformedJson) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "geojson"}, {"file", "routes/malformed.geojson"}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.what,
+            "paper.json: route.file: " + (kScenarioDir / "routes/malformed.geojson").string() +
+                ": invalid JSON at line 3, column 46: syntax error while parsing array - "
+                "unexpected '['; expected ']'");
+  EXPECT_EQ(c.path, "route.file");
+}
+
+TEST(ScenarioTest, RouteFileBadContentNamesBothFiles) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "geojson"}, {"file", "routes/bad_latitude.geojson"}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: route.file: " + (kScenarioDir / "routes/bad_latitude.geojson").string() +
+                ": coordinates[2][1]: expected a latitude in [-90, 90], found "
+                "95 (GeoJSON positions are [longitude, latitude])");
+}
+
+TEST(ScenarioTest, RouteFileWithFewerThanThreePositions) {
+  json doc = ValidDoc();
+  doc["route"] = {{"type", "geojson"}, {"file", "routes/two_points.geojson"}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.what,
+            "paper.json: route.file: expected a LineString of at least 3 positions, found 2 in " +
+                (kScenarioDir / "routes/two_points.geojson").string());
+  EXPECT_EQ(c.path, "route.file");
+}
+
+TEST(ScenarioTest, DisturbancesSectionInSiUnits) {
+  const Scenario s = LoadScenario(kScenarioDir / "paper.json");
+  EXPECT_TRUE(s.mission.disturbances.gravity_gradient);
+  EXPECT_TRUE(s.mission.disturbances.aerodynamic.enabled);
+  EXPECT_EQ(s.mission.disturbances.aerodynamic.drag_coefficient, 2.2);
+  EXPECT_EQ(s.mission.disturbances.aerodynamic.area, 0.2);
+  EXPECT_EQ(s.mission.disturbances.aerodynamic.cp_offset, 0.05);
+  EXPECT_NEAR((s.mission.disturbances.aerodynamic.cp_direction_B -
+               Eigen::Vector3d(1, 1, 1) / std::sqrt(3.0))
+                  .norm(),
+              0.0, 1e-15);
+  EXPECT_FALSE(s.mission.disturbances.aerodynamic.fixed_density);
+  EXPECT_EQ(s.mission.disturbances.inertia_error_B(1, 1), 0.01158);
+  // Defaults when the section is absent: the paper's case, no inertia error, zero momentum.
+  const Scenario d = Parse(ValidDoc());
+  EXPECT_TRUE(d.mission.disturbances.gravity_gradient);
+  EXPECT_TRUE(d.mission.disturbances.aerodynamic.enabled);
+  EXPECT_EQ(d.mission.disturbances.inertia_error_B.norm(), 0.0);
+  EXPECT_EQ(d.mission.spacecraft.initial_total_momentum_I.norm(), 0.0);
+}
+
+TEST(ScenarioTest, FixedDensityAndInitialMomentum) {
+  json doc = ValidDoc();
+  doc["disturbances"] = {{"aerodynamic", {{"density_model", "fixed"}, {"density_kg_m3", 1e-12}}}};
+  doc["satellite"]["initial_total_momentum_Nms"] = {1e-3, 0, -2e-3};
+  const Scenario s = Parse(doc);
+  ASSERT_TRUE(s.mission.disturbances.aerodynamic.fixed_density);
+  EXPECT_EQ(*s.mission.disturbances.aerodynamic.fixed_density, 1e-12);
+  EXPECT_EQ(s.mission.spacecraft.initial_total_momentum_I, Eigen::Vector3d(1e-3, 0, -2e-3));
+}
+
+TEST(ScenarioTest, DisturbanceErrorsNameThePath) {
+  json doc = ValidDoc();
+  doc["disturbances"] = {{"aerodynamic", {{"density_model", "fixed"}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: disturbances.aerodynamic: expected key 'density_kg_m3' (required), found "
+            "nothing");
+  doc["disturbances"] = {{"aerodynamic", {{"density_kg_m3", 1e-12}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: disturbances.aerodynamic.density_kg_m3: applies only with "
+            "\"density_model\": \"fixed\" (the exponential model computes the density from the "
+            "height)");
+  doc["disturbances"] = {{"gravity_gradient", "yes"}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: disturbances.gravity_gradient: expected true or false, found a string "
+            "\"yes\"");
+  doc["disturbances"] = {{"aerodynamic", {{"cp_direction_B", {0, 0, 0}}}}};
+  EXPECT_EQ(ErrorOf(doc).path, "disturbances.aerodynamic.cp_direction_B");
+  doc["disturbances"] = {{"inertia_error_kg_m2", {{-0.8, 0, 0}, {0, 0, 0}, {0, 0, 0}}}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "disturbances.inertia_error_kg_m2");
+  EXPECT_NE(c.what.find("expected an error keeping the true inertia J + dJ positive definite"),
+            std::string::npos)
+      << c.what;
+  doc["disturbances"] = {{"gravity_gradiant", true}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: disturbances: unknown key 'gravity_gradiant' (did you mean "
+            "'gravity_gradient'?)");
+}
+
+TEST(ScenarioTest, TargetsGivenDirectlyOrAsSmear) {
+  json doc = ValidDoc();
+  const Scenario d = Parse(doc);
+  EXPECT_FALSE(d.mission.targets.given);
+  EXPECT_EQ(d.mission.targets.max_displacement, 15.0);
+  doc["targets"] = {
+      {"max_displacement_m", 10}, {"max_image_velocity_error_m_s", 2e-3}, {"required_margin", 0.2}};
+  Scenario s = Parse(doc);
+  EXPECT_TRUE(s.mission.targets.given);
+  EXPECT_EQ(s.mission.targets.max_displacement, 10.0);
+  EXPECT_EQ(s.mission.targets.max_image_velocity_error, 2e-3);
+  EXPECT_EQ(s.mission.targets.required_margin, 0.2);
+  // 0.5 px of smear with 7 um pixels over 16 TDI lines of 7e-6 / 0.05 = 1.4e-4 s each:
+  // 0.5 * 7e-6 / (16 * 1.4e-4) = 1.5625e-3 m/s.
+  doc["targets"] = {{"blur", {{"max_smear_px", 0.5}, {"pixel_pitch_m", 7e-6}, {"tdi_stages", 16}}}};
+  s = Parse(doc);
+  EXPECT_NEAR(s.mission.targets.max_image_velocity_error, 1.5625e-3, 1e-18);
+}
+
+TEST(ScenarioTest, TargetErrorsNameThePath) {
+  json doc = ValidDoc();
+  doc["targets"] = {{"max_image_velocity_error_m_s", 1e-3},
+                    {"blur", {{"max_smear_px", 0.5}, {"pixel_pitch_m", 7e-6}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: targets: expected at most one of 'max_image_velocity_error_m_s' and "
+            "'blur', found both");
+  doc["targets"] = {
+      {"blur", {{"max_smear_px", 0.5}, {"pixel_pitch_m", 7e-6}, {"line_period_s", 1e-3}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: targets.blur.line_period_s: expected pixel_pitch_m / image_velocity_m_s "
+            "= 0.00014 s (within 1%: the image moves one pixel per line), found 0.001");
+  doc["targets"] = {
+      {"blur", {{"max_smear_px", 0.5}, {"pixel_pitch_m", 7e-6}, {"tdi_stages", 2.5}}}};
+  EXPECT_EQ(ErrorOf(doc).path, "targets.blur.tdi_stages");
+  doc["targets"] = {{"max_displacement_m", -1}};
+  EXPECT_EQ(ErrorOf(doc).path, "targets.max_displacement_m");
+}
+
+}  // namespace
+}  // namespace acsroute
+
+namespace acsroute {
+namespace {
+
+TEST(ScenarioTest, CustomWheelAxesAreNormalisedAndValidated) {
+  json doc = ValidDoc();
+  doc["simulation"] = {{"wheels", "custom"},
+                       {"wheel_axes_B", {{2, 0, 0}, {0, 3, 0}, {0, 0, 1}, {1, 1, 1}}}};
+  const Scenario s = Parse(doc);
+  ASSERT_EQ(s.mission.spacecraft.wheels.size(), 4);
+  EXPECT_NEAR((s.mission.spacecraft.wheels.axes_B.col(0) - Eigen::Vector3d::UnitX()).norm(), 0.0,
+              1e-16);
+  EXPECT_NEAR(
+      (s.mission.spacecraft.wheels.axes_B.col(3) - Eigen::Vector3d(1, 1, 1) / std::sqrt(3.0))
+          .norm(),
+      0.0, 1e-16);
+  EXPECT_EQ(s.mission.spacecraft.wheels.max_torque[3], 1e-3);
+  // Coplanar axes cannot produce torque out of their plane.
+  doc["simulation"]["wheel_axes_B"] = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "simulation.wheel_axes_B");
+  EXPECT_NE(c.what.find("the axes do not span R^3"), std::string::npos) << c.what;
+  doc["simulation"]["wheel_axes_B"] = {{1, 0, 0}, {0, 0, 0}, {0, 0, 1}};
+  EXPECT_EQ(
+      ErrorOf(doc).what,
+      "paper.json: simulation.wheel_axes_B[1]: expected a non-zero direction, found [0, 0, 0]");
+  doc["simulation"] = {{"wheel_axes_B", {{1, 0, 0}}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: simulation.wheel_axes_B: applies only with \"wheels\": \"custom\"");
+  doc["simulation"] = {{"wheels", "custom"}};
+  EXPECT_EQ(ErrorOf(doc).path, "simulation");  // wheel_axes_B required
+}
+
+}  // namespace
+}  // namespace acsroute

@@ -1,0 +1,246 @@
+// Tests of the closed-loop simulation (law (7), plant with wheels, image-quality outputs).
+#include "acsroute/simulation/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "acsroute/io/scenario.hpp"
+
+namespace acsroute {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// The paper scenario with ideal wheels (no deadband, ample torque and momentum) and the
+/// environment switched off: the relative motion then obeys eq. (8) exactly.
+struct IdealSetup {
+  Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  ReferenceGenerator gen = sc.reference_generator();
+  ReferenceTrajectory ref;
+
+  ControllerOptions ctl;
+  SimulationOptions opt;
+  explicit IdealSetup(double duration = 60.0) {
+    ReferenceOptions ro = sc.reference_options();
+    ro.duration = duration;
+    ref = SynthesizeReference(gen, ro);
+    sc.mission.spacecraft.wheels.max_torque.setConstant(1.0);
+    sc.mission.spacecraft.wheels.min_torque.setConstant(0.0);
+    sc.mission.spacecraft.wheels.max_momentum.setConstant(10.0);
+    sc.mission.disturbances.gravity_gradient = false;
+    sc.mission.disturbances.aerodynamic.enabled = false;
+    sc.mission.disturbances.inertia_error_B.setZero();
+    ctl.k_a = 0.02;
+    ctl.k_omega = 0.2;
+    ctl.rate = 0.0;  // continuous: law (7) at every stage, so V' = -k_w |w_rel|^2 exactly
+    opt.step = 0.05;
+    opt.output_interval = 0.5;
+  }
+  SimulationSummary Run(std::vector<SimulationRow>* rows = nullptr) const {
+    const SimulationModel m{gen, ref, sc.mission.spacecraft, sc.mission.disturbances};
+    return Simulate(m, ctl, opt, [&](const SimulationRow& r) {
+      if (rows) rows->push_back(r);
+    });
+  }
+};
+
+TEST(Simulation, LyapunovFunctionDecreasesAndTheErrorConverges) {
+  IdealSetup s;
+  s.opt.initial_attitude_error = Eigen::Vector3d(0.02, -0.01, 0.015);
+  s.opt.initial_rate_error = Eigen::Vector3d(1e-3, 0, -5e-4);
+  std::vector<SimulationRow> rows;
+  const SimulationSummary sum = s.Run(&rows);
+  ASSERT_FALSE(sum.failure);
+  ASSERT_GT(rows.size(), 100u);
+  const double V0 = rows.front().lyapunov;
+  EXPECT_GT(V0, 0);
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    // sec. 3.1: V' = -k_w |w_rel|^2 <= 0 for the exact law; RK4 (h = 0.05 s, (w_n h)^4 ~ 1e-8)
+    // may break monotonicity by no more than ~1e-9 V0 per output interval.
+    EXPECT_LE(rows[k].lyapunov, rows[k - 1].lyapunov + 1e-9 * V0) << "t = " << rows[k].t;
+  }
+  // Linearised per axis: J a'' + k_w a' + 2 k_a a = 0; with J <= 0.7 every mode is underdamped
+  // with real part <= -k_w / (2 J_max) = -0.143 1/s, so after 60 s the amplitude has shrunk by
+  // exp(-8.57) = 1.9e-4 and V (quadratic) by 3.6e-8; bounds with a factor ~3 for the initial phase.
+  EXPECT_LT(rows.back().euler_231.norm(), 6e-4 * 0.0269);  // |alpha0| = 0.0269 rad
+  EXPECT_LT(rows.back().lyapunov, 1e-7 * V0);
+}
+
+TEST(Simulation, ConstantDisturbanceGivesSteadyErrorMOver2ka) {
+  IdealSetup s(120.0);
+  const Eigen::Vector3d M(1e-5, -2e-5, 5e-6);  // [N m], constant in B, unknown to the law
+  s.opt.extra_torque_B = M;
+  std::vector<SimulationRow> rows;
+  ASSERT_FALSE(s.Run(&rows).failure);
+  // Eq. (8) with M_dist: J w_rel' + k_w w_rel + k_a S = M; steady state S = M / k_a and S = 2 alpha
+  // to first order: alpha = M / (2 k_a) = (2.5e-4, -5e-4, 1.25e-4) rad. Second-order terms
+  // (S = 2 sin(theta) n, Euler angles vs rotation vector) are O(|alpha|^2) ~ 3e-7 rad; the
+  // transient has decayed by exp(-zeta w_n 120 s) < 1e-10.
+  const Eigen::Vector3d expected = M / (2 * s.ctl.k_a);
+  EXPECT_LT((rows.back().euler_231 - expected).cwiseAbs().maxCoeff(), 2 * expected.squaredNorm());
+  EXPECT_LT(rows.back().w_RC_C.norm(), 1e-9);
+}
+
+TEST(Simulation, AlignedStartWithoutDisturbancesStaysOnTheReference) {
+  // Aligned start, zero relative rate, no disturbance: the law's feed-forward keeps the body on
+  // the reference; only integration error and the reference's interpolation remain.
+  IdealSetup s;
+  s.ctl.rate = 10.0;  // discrete, as flown
+  const SimulationSummary sum = s.Run();
+  ASSERT_FALSE(sum.failure);
+  // Discrete ZOH at 10 Hz: torque changes of J w'' T ~ 0.7 * 5e-6 * 0.1 = 3.5e-7 N m between
+  // updates leave errors ~ that / (2 k_a) ~ 1e-5 rad at most; much less in practice.
+  EXPECT_LT(sum.max_attitude_error.maxCoeff(), 1e-5);
+  EXPECT_LT(sum.max_displacement, 1e-5 * 8e5);
+}
+
+TEST(Simulation, ExactDisplacementMatchesLinearisationToSecondOrder) {
+  // sec. 3.4: a small rotation dpsi of the camera moves the observation point by
+  // dr = l (de1 - e1 (n . de1) / (n . e1)) to first order (n: ellipsoid normal at the target,
+  // l: range, de1 = dpsi x e1); the exact intersection differs by O(|dpsi|^2).
+  const Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  const ReferenceGenerator gen = sc.reference_generator();
+  const double t = 100.0;
+  const ReferenceSample r = gen.Evaluate(t, sc.mission.route->p_begin() + 2.3e-6 * t);
+  const Eigen::Matrix3d R_EI = sc.mission.earth.R_IE(t).transpose();
+  const Eigen::Vector3d n_I =
+      R_EI.transpose() * SurfaceNormal(sc.mission.earth.ellipsoid, r.p_EoT_E);
+  const Eigen::Vector3d e1 = r.R_IR.col(0);
+  std::vector<double> err;
+  for (double eps : {1e-4, 1e-5}) {
+    const Eigen::Vector3d dpsi = eps * Eigen::Vector3d(0.3, -0.8, 0.5).normalized();
+    const Eigen::Matrix3d R_IC = Eigen::AngleAxisd(dpsi.norm(), dpsi.normalized()) * r.R_IR;
+    // Pass the reference target as "desired": displacement = |actual - reference target|.
+    const ImageQuality q =
+        EvaluateImageQuality(sc.mission.earth, sc.mission.spacecraft.camera, t, R_IC,
+                             Eigen::Vector3d::Zero(), r.p_IoS_I, r.v_IoS_I, r.p_EoT_E);
+    ASSERT_TRUE(q.hit);
+    const Eigen::Vector3d de1 = dpsi.cross(e1);
+    const Eigen::Vector3d dr_lin = r.range * (de1 - e1 * n_I.dot(de1) / n_I.dot(e1));
+    const Eigen::Vector3d dr = R_EI.transpose() * (q.p_EoT_E - r.p_EoT_E);
+    err.push_back((dr - dr_lin).norm());
+    EXPECT_LT((dr - dr_lin).norm(), 1e-2 * dr_lin.norm());
+  }
+  // Second order: a 10x smaller error has a 100x smaller residual (80..125 allows the cubic term
+  // and rounding at 1e-5 rad * 7e5 m ~ 7 m displacements, residual ~1e-4 m).
+  EXPECT_GT(err[0] / err[1], 80.0);
+  EXPECT_LT(err[0] / err[1], 125.0);
+}
+
+TEST(Simulation, ExactImageVelocityErrorsMatchLinearisationToSecondOrder) {
+  // sec. 3.4 to first order in an attitude error dpsi (rate unchanged): the point moves by dr
+  // (previous test), V_rel by (Omega_E - w) x dr, the axes by dpsi x e_i and the range by
+  // (e1, dr); so d[f (V_rel, c_i) / rho] = f/rho0 [((Omega_E - w) x dr, e_i) + (V_rel0, dpsi x
+  // e_i)]
+  // - f (V_rel0, e_i) (e1, dr) / rho0^2 -- the paper's dV2, dV3 with dr_s = dV_s = 0.
+  const Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  const ReferenceGenerator gen = sc.reference_generator();
+  const double t = 100.0, f = sc.mission.spacecraft.camera.focal_length;
+  const ReferenceSample r = gen.Evaluate(t, sc.mission.route->p_begin() + 2.3e-6 * t);
+  const Eigen::Matrix3d R_IE = sc.mission.earth.R_IE(t);
+  const Eigen::Vector3d n_I = R_IE * SurfaceNormal(sc.mission.earth.ellipsoid, r.p_EoT_E);
+  const Eigen::Vector3d e1 = r.R_IR.col(0), w_I = r.R_IR * r.w_IR_R;
+  const Eigen::Vector3d r_p0 = R_IE * r.p_EoT_E;
+  const Eigen::Vector3d v_rel0 =
+      sc.mission.earth.w_IE_I().cross(r_p0) - r.v_IoS_I - w_I.cross(r.p_ST_I);
+  std::vector<double> res_along, res_cross;
+  for (double eps : {1e-4, 1e-5}) {
+    const Eigen::Vector3d dpsi = eps * Eigen::Vector3d(-0.4, 0.7, 0.6).normalized();
+    const Eigen::Matrix3d R_IC = Eigen::AngleAxisd(dpsi.norm(), dpsi.normalized()) * r.R_IR;
+    const ImageQuality q = EvaluateImageQuality(sc.mission.earth, sc.mission.spacecraft.camera, t,
+                                                R_IC, w_I, r.p_IoS_I, r.v_IoS_I, r.p_EoT_E);
+    ASSERT_TRUE(q.hit);
+    const Eigen::Vector3d de1 = dpsi.cross(e1);
+    const Eigen::Vector3d dr = r.range * (de1 - e1 * n_I.dot(de1) / n_I.dot(e1));
+    auto lin = [&](int i) {
+      const Eigen::Vector3d ei = r.R_IR.col(i);
+      return f / r.range *
+                 ((sc.mission.earth.w_IE_I() - w_I).cross(dr).dot(ei) +
+                  v_rel0.dot(dpsi.cross(ei))) -
+             f * v_rel0.dot(ei) * e1.dot(dr) / (r.range * r.range);
+    };
+    // On the reference both errors are rounding (previous test), so the exact errors are the
+    // exact changes.
+    res_along.push_back(std::abs(q.dV_along - lin(1)));
+    res_cross.push_back(std::abs(q.dV_cross - lin(2)));
+    EXPECT_LT(res_along.back(), 0.05 * std::abs(lin(1)) + 1e-15);
+    EXPECT_LT(res_cross.back(), 0.05 * std::abs(lin(2)) + 1e-15);
+  }
+  // Second order: 10x smaller error, ~100x smaller residual (60..140: the cubic term, and
+  // rounding of ~1e-17 m/s against residuals of ~1e-12 m/s at 1e-5 rad).
+  EXPECT_GT(res_along[0] / res_along[1], 60.0);
+  EXPECT_LT(res_along[0] / res_along[1], 140.0);
+  EXPECT_GT(res_cross[0] / res_cross[1], 60.0);
+  EXPECT_LT(res_cross[0] / res_cross[1], 140.0);
+}
+
+TEST(Simulation, ImageVelocityErrorVanishesOnTheReferenceAndGrowsLinearly) {
+  // On the reference (camera = R, rate = w_IR) the exact image-velocity errors are those of
+  // constraints (2): rounding. A rate error dw about the camera z axis moves the image along y by
+  // f dw (sec. 3.4, the f |dw| term): dV2 = -f dw3 exactly in first order, here checked to second.
+  const Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  const ReferenceGenerator gen = sc.reference_generator();
+  const double t = 50.0;
+  const ReferenceSample r = gen.Evaluate(t, sc.mission.route->p_begin() + 2.3e-6 * t);
+  const Eigen::Vector3d w_IR_I = r.R_IR * r.w_IR_R;
+  ImageQuality q = EvaluateImageQuality(sc.mission.earth, sc.mission.spacecraft.camera, t, r.R_IR,
+                                        w_IR_I, r.p_IoS_I, r.v_IoS_I, r.p_EoT_E);
+  ASSERT_TRUE(q.hit);
+  EXPECT_LT(std::abs(q.dV_along), 1e-12);
+  EXPECT_LT(std::abs(q.dV_cross), 1e-12);
+  EXPECT_LT(q.displacement, 1e-6);  // ray-ellipsoid root vs the route point: rounding of 1e7 m
+  const double f = sc.mission.spacecraft.camera.focal_length, dw = 1e-5;
+  q = EvaluateImageQuality(sc.mission.earth, sc.mission.spacecraft.camera, t, r.R_IR,
+                           w_IR_I + r.R_IR * Eigen::Vector3d(0, 0, dw), r.p_IoS_I, r.v_IoS_I,
+                           r.p_EoT_E);
+  // V_rel changes by -dw e3 x rho = -dw rho e2 (rho along e1: e3 x e1 = e2): dV2 = -f dw exactly.
+  EXPECT_NEAR(q.dV_along, -f * dw, 1e-12);
+  EXPECT_NEAR(q.dV_cross, 0.0, 1e-12);
+}
+
+TEST(Simulation, OpenLoopLeavesTheWheelsAloneAndTheBodyDrifts) {
+  // Controller off: no motor torque, so every wheel keeps its initial momentum exactly, no
+  // torque is commanded, and the body (which needs torque to follow the reference) drifts off it.
+  IdealSetup s(30.0);
+  s.opt.open_loop = true;
+  std::vector<SimulationRow> rows;
+  ASSERT_FALSE(s.Run(&rows).failure);
+  for (const SimulationRow& r : rows) {
+    EXPECT_EQ(r.commanded_B.norm(), 0.0);
+    EXPECT_EQ(r.h, rows.front().h);  // h' = tau = 0: bit-identical
+  }
+  EXPECT_GT(rows.back().euler_231.norm(), 1e-4);  // reference acceleration ~5e-5 rad/s^2 over 30 s
+}
+
+TEST(Simulation, EulerAngles231RoundTrip) {
+  const Eigen::Vector3d a(0.1, -0.2, 0.3);
+  const Eigen::Matrix3d A = RotationFromEuler231(a);
+  EXPECT_LT((A * A.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-15);
+  EXPECT_LT((EulerAngles231(A) - a).norm(), 1e-15);
+  // The paper's clean element list (sec. 3.2): a12 = sin a3, a22 = cos a3 cos a1, a32 = -cos a3
+  // sin a1, a11 = cos a2 cos a3.
+  EXPECT_NEAR(A(0, 1), std::sin(0.3), 1e-16);
+  EXPECT_NEAR(A(1, 1), std::cos(0.3) * std::cos(0.1), 1e-16);
+  EXPECT_NEAR(A(2, 1), -std::cos(0.3) * std::sin(0.1), 1e-16);
+  EXPECT_NEAR(A(0, 0), std::cos(-0.2) * std::cos(0.3), 1e-16);
+  // Linearisation A ~ I - [alpha]x (sec. 3.2) to second order.
+  const Eigen::Vector3d s(1e-4, -2e-4, 3e-4);
+  Eigen::Matrix3d lin;
+  lin << 1, s.z(), -s.y(), -s.z(), 1, s.x(), s.y(), -s.x(), 1;
+  EXPECT_LT((RotationFromEuler231(s) - lin).cwiseAbs().maxCoeff(), s.squaredNorm());
+}
+
+TEST(Simulation, WheelsSaturateAndTheLostTorqueIsReported) {
+  IdealSetup s(30.0);
+  s.sc.mission.spacecraft.wheels.max_torque.setConstant(1e-4);
+  s.ctl.rate = 10.0;
+  s.opt.initial_attitude_error = Eigen::Vector3d(0.05, 0.0, 0.0);  // 2 k_a S ~ 2e-3 N m >> 1e-4
+  const SimulationSummary sum = s.Run();
+  EXPECT_GT(sum.saturated_fraction, 0.0);
+  EXPECT_GT(sum.max_lost_torque, 1e-4);
+}
+
+}  // namespace
+}  // namespace acsroute
