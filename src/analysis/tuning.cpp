@@ -153,12 +153,15 @@ void TuningOptions::Validate() const {
 }
 
 // ------------------------------------------------------------------------------------------------
-TuningProblem BuildTuningProblem(const ReferenceGenerator& gen, const ReferenceTrajectory& ref,
-                                 const FeasibilityResult& screen, const Spacecraft& spacecraft,
-                                 const DisturbanceModel& disturbances,
-                                 const ControllerOptions& control, double target_displacement,
-                                 double target_dV, double required_margin,
+TuningProblem BuildTuningProblem(const MissionModel& mission, const ReferenceGenerator& gen,
+                                 const ReferenceTrajectory& ref, const FeasibilityResult& screen,
                                  const TuningOptions& options) {
+  const Spacecraft& spacecraft = mission.spacecraft;
+  const DisturbanceModel& disturbances = mission.disturbances;
+  const ControllerOptions& control = mission.control;
+  const double target_displacement = mission.targets.max_displacement;
+  const double target_dV = mission.targets.max_image_velocity_error;
+  const double required_margin = mission.targets.required_margin;
   options.Validate();
   if (ref.samples.size() < 2)
     throw std::invalid_argument("BuildTuningProblem: the reference has fewer than two samples");

@@ -46,8 +46,9 @@ PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
   auto t0 = std::chrono::steady_clock::now();
   res.reference = SynthesizeReference(gen, sc.reference_options());
   res.reference_summary = Summarize(res.reference);
-  res.check = CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft,
-                               sc.mission.disturbances, {});
+  // The one reference of the run: the screen, the gain design and the simulation all use it.
+  res.check = CheckFeasibility(gen, res.reference, sc.reference_options(), sc.mission.spacecraft,
+                               sc.mission.disturbances, FeasibilityOptions{});
   res.timing_check_s = Seconds(t0);
   res.control = sc.mission.control;
   res.gains_source = sc.mission.control_gains_given ? "scenario" : "none";
@@ -67,10 +68,7 @@ PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
   if (opt.solver) topt.solver = *opt.solver;
   std::optional<TuningProblem> problem;
   try {
-    problem = BuildTuningProblem(
-        gen, res.reference, res.check, sc.mission.spacecraft, sc.mission.disturbances,
-        sc.mission.control, sc.mission.targets.max_displacement,
-        sc.mission.targets.max_image_velocity_error, sc.mission.targets.required_margin, topt);
+    problem = BuildTuningProblem(sc.mission, gen, res.reference, res.check, topt);
   } catch (const std::exception& e) {
     res.reasons.push_back(fmt::format("the gain-design problem cannot be built: {}", e.what()));
   }

@@ -234,6 +234,7 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
     row.commanded_B = last_cmd;
     row.applied_B = act.applied_B;
     row.h = s.h;
+    row.tau_command = act.tau_command;
     row.torque_saturated = act.torque_saturated;
     row.in_deadband = act.in_deadband;
     row.momentum_saturated = act.momentum_saturated;
@@ -263,6 +264,9 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
 
   double t = t0;
   PlantVector v = Pack(x);
+  // Continuous law: the first row reports the command at the initial state (later rows get the
+  // one computed at the end of each step); not counted as an update.
+  if (continuous) act = command(t0, x, &last_cmd);
   for (long k = 0; k <= n_ticks; ++k) {
     t = t0 + k * tick;
     x = Unpack(v, nw);

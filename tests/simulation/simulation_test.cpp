@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <vector>
 
+#include "acsroute/analysis/feasibility.hpp"
 #include "acsroute/io/scenario.hpp"
 
 namespace acsroute {
@@ -240,6 +242,64 @@ TEST(Simulation, WheelsSaturateAndTheLostTorqueIsReported) {
   const SimulationSummary sum = s.Run();
   EXPECT_GT(sum.saturated_fraction, 0.0);
   EXPECT_GT(sum.max_lost_torque, 1e-4);
+}
+
+// One wheel model (issue 11): on a pyramid of four wheels the feasibility screen's per-wheel
+// motor torque along the reference is what the simulation's actuator commands when the satellite
+// flies that reference. Continuous law (7) from a zero initial error, no environment (the total
+// momentum is then exactly constant in both: the screen's h = P (R_BI H0 - J w), the
+// simulation's h integrated), and a non-zero initial momentum so that the gyroscopic term
+// w x A h of the distribution is exercised. The simulation stays on the reference up to the RK4
+// error: at h = 0.05 s the state is reproduced by h = 0.005 s to 1e-10 relative
+// (docs/simulation.md), so at h = 0.025 s (error / 16) the commands agree with the screen to a
+// few 1e-12 of the peak torque; 1e-9 leaves a wide margin while a wrong distribution (e.g. the
+// three-axis one, or a missing w x A h) is off by O(1).
+TEST(Simulation, PyramidWheelCommandsEqualTheScreensPerWheelTorque) {
+  IdealSetup s(120.0);
+  s.sc.mission.spacecraft.wheels =
+      WheelAssembly::Pyramid4(Wheels{1.0, 0.0, 10.0}, std::atan(1.0 / std::sqrt(2.0)));
+  s.sc.mission.spacecraft.initial_total_momentum_I = Eigen::Vector3d(0.01, -0.02, 0.015);
+  s.opt.step = 0.025;
+  s.opt.output_interval = s.ref.samples[1].t - s.ref.samples[0].t;
+  std::vector<SimulationRow> rows;
+  const SimulationSummary sum = s.Run(&rows);
+  ASSERT_FALSE(sum.failure);
+  FeasibilityOptions fo;
+  fo.sample_interval = s.opt.output_interval;  // every reference sample
+  const FeasibilityResult chk =
+      CheckFeasibility(s.gen, s.ref, s.sc.reference_options(), s.sc.mission.spacecraft,
+                       s.sc.mission.disturbances, fo);
+  ASSERT_EQ(chk.series.motor_torque.size(), s.ref.samples.size());
+  ASSERT_GE(rows.size(), 100u);
+  const double peak = chk.max_wheel_torque.maxCoeff();
+  ASSERT_GT(peak, 0.0);
+  double worst = 0;
+  std::size_t matched = 0;
+  for (const SimulationRow& row : rows) {
+    // Rows and reference samples share the grid t0 + k dt.
+    const auto k =
+        static_cast<std::size_t>(std::lround((row.t - chk.series.t[0]) / s.opt.output_interval));
+    ASSERT_LT(k, chk.series.t.size());
+    ASSERT_NEAR(chk.series.t[k], row.t, 1e-9);
+    ASSERT_EQ(row.tau_command.size(), 4);
+    worst = std::max(worst, (row.tau_command - chk.series.motor_torque[k]).cwiseAbs().maxCoeff());
+    ++matched;
+  }
+  EXPECT_EQ(matched, rows.size());
+  std::ostringstream ratio;
+  ratio << std::scientific << worst / peak;
+  RecordProperty("worst_over_peak", ratio.str());
+  EXPECT_LT(worst, 1e-9 * peak) << "peak " << peak;
+  // The pyramid really differs from three orthogonal wheels (the screen judged the wrong wheels
+  // before): its per-wheel torques are not the body-axis components.
+  IdealSetup three(120.0);
+  three.sc.mission.spacecraft.initial_total_momentum_I =
+      s.sc.mission.spacecraft.initial_total_momentum_I;
+  const FeasibilityResult chk3 =
+      CheckFeasibility(three.gen, three.ref, three.sc.reference_options(),
+                       three.sc.mission.spacecraft, three.sc.mission.disturbances, fo);
+  ASSERT_EQ(chk3.max_wheel_torque.size(), 3);
+  EXPECT_GT(std::abs(chk3.max_wheel_torque.maxCoeff() - peak), 1e-3 * peak);
 }
 
 }  // namespace

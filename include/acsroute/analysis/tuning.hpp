@@ -24,6 +24,7 @@
 #include "acsroute/analysis/feasibility.hpp"
 #include "acsroute/guidance/guidance.hpp"
 #include "acsroute/models/controller.hpp"
+#include "acsroute/models/mission.hpp"
 #include "acsroute/models/disturbances.hpp"
 #include "acsroute/models/spacecraft.hpp"
 #include "acsroute/models/wheels.hpp"
@@ -105,14 +106,13 @@ struct TuningProblem {
   TuningOptions options;
 };
 
-/// Builds the problem from a synthesised reference and the feasibility screen of the same
-/// scenario (its series: torque, disturbance). Throws std::invalid_argument on an empty
-/// reference.
-TuningProblem BuildTuningProblem(const ReferenceGenerator& gen, const ReferenceTrajectory& ref,
-                                 const FeasibilityResult& screen, const Spacecraft& spacecraft,
-                                 const DisturbanceModel& disturbances,
-                                 const ControllerOptions& control, double target_displacement,
-                                 double target_dV, double required_margin,
+/// Builds the problem from the mission (spacecraft and its wheel assembly, disturbances,
+/// controller implementation, pointing and blur targets), the run's reference and the
+/// feasibility screen of that same reference (its series: torque, disturbance). Throws
+/// std::invalid_argument on a reference with fewer than two samples, non-positive targets or
+/// invalid options.
+TuningProblem BuildTuningProblem(const MissionModel& mission, const ReferenceGenerator& gen,
+                                 const ReferenceTrajectory& ref, const FeasibilityResult& screen,
                                  const TuningOptions& options);
 
 /// The analytic prediction at a pair of gains.

@@ -51,6 +51,8 @@ struct SimulationRow {
   Eigen::Vector3d commanded_B = Eigen::Vector3d::Zero();  ///< [N m] M_ctrl commanded
   Eigen::Vector3d applied_B = Eigen::Vector3d::Zero();    ///< [N m] M_ctrl applied
   WheelVector h;                                          ///< [N m s] wheel momenta
+  /// [N m] ideal motor torques of the control update in effect (before limits), per wheel
+  WheelVector tau_command;
   bool torque_saturated = false, in_deadband = false, momentum_saturated = false;
   double lyapunov = 0;  ///< [J] V = w_rel.J w_rel / 2 + k_a (3 - tr A) (sec. 3.1)
 };
