@@ -24,8 +24,8 @@
 #include "acsroute/analysis/feasibility.hpp"
 #include "acsroute/guidance/guidance.hpp"
 #include "acsroute/models/controller.hpp"
-#include "acsroute/models/mission.hpp"
 #include "acsroute/models/disturbances.hpp"
+#include "acsroute/models/mission.hpp"
 #include "acsroute/models/spacecraft.hpp"
 #include "acsroute/models/wheels.hpp"
 
