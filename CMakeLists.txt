@@ -147,3 +147,6 @@ if(ACSROUTE_BUILD_BENCH)
   target_compile_definitions(acsroute_bench PRIVATE
     ACSROUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
+
+# Install rules and the exported CMake package acsroute (docs/install.md).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/Install.cmake)
