@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs the whole test suite: formatting check, a Release build with warnings as
-# errors, then the same tests built with AddressSanitizer + UndefinedBehaviorSanitizer.
+# errors, the install rules checked with a consumer project against the installed package
+# (scripts/check-install.sh, from that build), then the same tests built with AddressSanitizer +
+# UndefinedBehaviorSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -15,6 +17,9 @@ echo "== Release build + tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DACSROUTE_WERROR=ON
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2 --timeout 300
+
+echo "== install + consumer project"
+bash scripts/check-install.sh build  # reuses the Release build
 
 echo "== ASan/UBSan build + tests"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DACSROUTE_WERROR=ON \
