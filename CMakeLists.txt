@@ -130,6 +130,9 @@ if(ACSROUTE_BUILD_TESTS)
                      -DGUARD_CASE=${guard_case}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/cmake/dependency_guard.cmake)
   endforeach()
+  add_test(NAME Architecture.NoFileIncludesAHigherLayer
+           COMMAND ${CMAKE_COMMAND} -DACSROUTE_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/cmake/check_layers.cmake)
   add_test(NAME InstallDeps.CoversEveryLinkedLibrary
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/deps/check-link-packages.sh
                    ${CMAKE_CURRENT_BINARY_DIR})
