@@ -4,19 +4,18 @@
 #include <cmath>
 #include <vector>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/route.hpp"
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 // Building the quintic spline through N waypoints (sparse LU of the 2N x 2N knot system).
 void BM_SplineRouteBuild(benchmark::State& state) {
   std::vector<acsroute::LatLon> w;
   for (int i = 0; i < state.range(0); ++i) {
     const double s = i * 1e-3;
-    w.push_back({(40.0 + 20.0 * std::sin(7 * s) + 0.05 * std::sin(97.0 * i)) * kDeg,
-                 (-170.0 + 300.0 * s + 0.05 * std::cos(61.0 * i)) * kDeg});
+    w.push_back({(40.0 + 20.0 * std::sin(7 * s) + 0.05 * std::sin(97.0 * i)) * acsroute::kRadPerDeg,
+                 (-170.0 + 300.0 * s + 0.05 * std::cos(61.0 * i)) * acsroute::kRadPerDeg});
   }
   const acsroute::Ellipsoid ell = acsroute::Ellipsoid::Wgs84();
   for (auto _ : state) {
@@ -38,7 +37,8 @@ BENCHMARK(BM_PaperRouteEvaluate);
 void BM_GeodesicRouteBuild(benchmark::State& state) {
   const acsroute::Ellipsoid ell = acsroute::Ellipsoid::Wgs84();
   for (auto _ : state) {
-    const acsroute::GeodesicRoute r(ell, {50 * kDeg, 10 * kDeg}, {40 * kDeg, 25 * kDeg});
+    const acsroute::GeodesicRoute r(ell, {50 * acsroute::kRadPerDeg, 10 * acsroute::kRadPerDeg},
+                                    {40 * acsroute::kRadPerDeg, 25 * acsroute::kRadPerDeg});
     benchmark::DoNotOptimize(r.p_end());
   }
 }

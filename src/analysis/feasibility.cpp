@@ -7,10 +7,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
-
-constexpr double kDeg = 180.0 / M_PI;
 constexpr double kDegenerateSinZeta = 1e-9;  // same threshold as the synthesis
 
 /// What the wheels must do at one instant of the reference.
@@ -102,8 +102,8 @@ std::optional<double> LowerMargin(double value, double limit) {
 std::string Where(const EarthModel& earth, double t, const Eigen::Vector3d& p_EoT_E) {
   const Geodetic g = CartesianToGeodetic(earth.ellipsoid, p_EoT_E);
   return fmt::format("t = {:.1f} s (route point {:.3f} deg {}, {:.3f} deg {})", t,
-                     std::abs(g.lat) * kDeg, g.lat >= 0 ? "N" : "S", std::abs(g.lon) * kDeg,
-                     g.lon >= 0 ? "E" : "W");
+                     std::abs(g.lat) * kDegPerRad, g.lat >= 0 ? "N" : "S",
+                     std::abs(g.lon) * kDegPerRad, g.lon >= 0 ? "E" : "W");
 }
 
 }  // namespace
@@ -350,7 +350,7 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
     };
     // Visibility: min elevation of the satellite above the target's horizon.
     Check vis{"visibility", 90, 0, "deg", std::nullopt, true, true, 0, 0, {}, {}};
-    Check off{"off_nadir", 0, ro.max_off_nadir * kDeg, "deg", std::nullopt, true, true, 0, 0,
+    Check off{"off_nadir", 0, ro.max_off_nadir * kDegPerRad, "deg", std::nullopt, true, true, 0, 0,
               {},          {}};
     Check sz{"sin_zeta", 1, ro.min_sin_zeta, "-", std::nullopt, true, true, 0, 0, {}, {}};
     Check tg{"tangent_e2", 1, kDegenerateSinZeta, "-", std::nullopt, true, true, 0, 0, {}, {}};
@@ -359,12 +359,12 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
     std::vector<ReferenceSample> geo(S.begin(), S.end());
     if (gf) geo.push_back(gen.Evaluate(gf->t, gf->p));
     for (const ReferenceSample& s : geo) {
-      if (s.elevation * kDeg < vis.value) {
-        vis.value = s.elevation * kDeg;
+      if (s.elevation * kDegPerRad < vis.value) {
+        vis.value = s.elevation * kDegPerRad;
         vis.worst_t = s.t, vis.worst_p = s.p, vis.worst_p_EoT_E = s.p_EoT_E;
       }
-      if (s.off_nadir * kDeg > off.value) {
-        off.value = s.off_nadir * kDeg;
+      if (s.off_nadir * kDegPerRad > off.value) {
+        off.value = s.off_nadir * kDegPerRad;
         off.worst_t = s.t, off.worst_p = s.p, off.worst_p_EoT_E = s.p_EoT_E;
       }
       if (s.sin_zeta < sz.value) {
@@ -374,8 +374,8 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
         sz.worst_p_EoT_E = tg.worst_p_EoT_E = s.p_EoT_E;
       }
     }
-    from_failure(vis, GeometryFailureKind::kNotVisible, kDeg);
-    from_failure(off, GeometryFailureKind::kOffNadirAboveLimit, kDeg);
+    from_failure(vis, GeometryFailureKind::kNotVisible, kDegPerRad);
+    from_failure(off, GeometryFailureKind::kOffNadirAboveLimit, kDegPerRad);
     from_failure(sz, GeometryFailureKind::kSinZetaBelowLimit, 1.0);
     from_failure(tg, GeometryFailureKind::kDegenerateTangent, 1.0);
     vis.margin = std::nullopt;  // a lower limit of 0 deg: no ratio (docs/feasibility.md)

@@ -17,6 +17,7 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/earth.hpp"
 
 namespace acsroute {
@@ -68,7 +69,7 @@ LoopFactors ComputeLoopFactors(double zeta) {
   }
   double c = 0.0, dc = 0.0;
   if (x < 0) {
-    const double u = std::sqrt(-x), q = M_PI / u;
+    const double u = std::sqrt(-x), q = kPi / u;
     if (q < 700.0) {  // beyond, c < 2 e^-700: zero in double
       const double em = std::expm1(q);
       c = 2.0 / em;
@@ -368,7 +369,7 @@ std::vector<double> ConstraintValues(const TuningProblem& pb, const Prediction& 
     c[kFirstTorque + j] = p.torque[j] / pb.max_torque[j] - 1.0;
   const int b = BandwidthRow(pb);
   c[b] = pb.control_rate > 0
-             ? p.bandwidth / (pb.options.bandwidth_fraction * 2.0 * M_PI * pb.control_rate) - 1.0
+             ? p.bandwidth / (pb.options.bandwidth_fraction * 2.0 * kPi * pb.control_rate) - 1.0
              : -1.0;
   c[b + 1] = pb.options.zeta_min / p.zeta_min - 1.0;
   c[b + 2] = p.zeta_max / pb.options.zeta_max - 1.0;
@@ -405,7 +406,7 @@ std::vector<ConstraintGradient> ConstraintGradients(const TuningProblem& pb, dou
   // bandwidth: w_n = sqrt(2 k_a / J_min) -> d/dln k_a = w_n / 2.
   const int b = BandwidthRow(pb);
   if (pb.control_rate > 0) {
-    const double lim = pb.options.bandwidth_fraction * 2.0 * M_PI * pb.control_rate;
+    const double lim = pb.options.bandwidth_fraction * 2.0 * kPi * pb.control_rate;
     const double wn = s.w_n.maxCoeff();
     out[b] = {wn / lim - 1.0, 0.5 * wn / lim, 0.0};
   } else {
@@ -726,7 +727,7 @@ class TuningNlp final : public Ipopt::TNLP {
     const double Jmin = pb_.J_axis.minCoeff(), Jmax = pb_.J_axis.maxCoeff();
     if (pb_.control_rate > 0) {
       // ln w_n,max - ln limit = (ln 2 + x - ln J_min)/2 - ln limit: linear.
-      const double lim = pb_.options.bandwidth_fraction * 2.0 * M_PI * pb_.control_rate;
+      const double lim = pb_.options.bandwidth_fraction * 2.0 * kPi * pb_.control_rate;
       put(0.5 * (std::log(2.0) + z[0] - std::log(Jmin)) - std::log(lim), 0.5, 0.0);
     }
     // ln zeta_i = y - x/2 - ln(2 sqrt(2 J_i)): the smallest at J_max, the largest at J_min.

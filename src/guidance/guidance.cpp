@@ -6,10 +6,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 /// sin(zeta) below this makes e3 = e1 x N tau / |e1 x N tau| meaningless in double precision.
 constexpr double kDegenerateSinZeta = 1e-9;
 
@@ -76,9 +76,9 @@ void ReferenceOptions::Validate() const {
   if (!(std::isfinite(step) && step > 0.0 && step <= sample_interval * (1 + 1e-12)))
     fail(fmt::format("imaging.step_s = {}: must be > 0 and <= sample_interval_s = {}", step,
                      sample_interval));
-  if (!(max_off_nadir > 0.0 && max_off_nadir < M_PI / 2))
+  if (!(max_off_nadir > 0.0 && max_off_nadir < kPi / 2))
     fail(fmt::format("limits.max_off_nadir_deg = {}: must be in (0, 90)",
-                     max_off_nadir * kRadToDeg));
+                     max_off_nadir * kDegPerRad));
   if (!(min_sin_zeta > 0.0 && min_sin_zeta <= 1.0))
     fail(fmt::format("limits.min_sin_zeta = {}: must be in (0, 1]", min_sin_zeta));
 }
@@ -214,7 +214,7 @@ std::optional<GeometryFailure> CheckSample(const ReferenceSample& s, const Refer
     return make(K::kNotVisible, s.elevation, 0.0,
                 fmt::format("target below the satellite's horizon at t = {:.3f} s, p = {:.9g} "
                             "(elevation {:.3f} deg)",
-                            s.t, s.p, s.elevation * kRadToDeg));
+                            s.t, s.p, s.elevation * kDegPerRad));
   if (s.sin_zeta < o.min_sin_zeta)
     return make(K::kSinZetaBelowLimit, s.sin_zeta, o.min_sin_zeta,
                 fmt::format("sin(zeta) = {:.6f} below the limit {:.6f} at t = {:.3f} s, p = {:.9g}",
@@ -223,7 +223,7 @@ std::optional<GeometryFailure> CheckSample(const ReferenceSample& s, const Refer
     return make(K::kOffNadirAboveLimit, s.off_nadir, o.max_off_nadir,
                 fmt::format("off-nadir angle {:.3f} deg above the limit {:.3f} deg at t = {:.3f} "
                             "s, p = {:.9g}",
-                            s.off_nadir * kRadToDeg, o.max_off_nadir * kRadToDeg, s.t, s.p));
+                            s.off_nadir * kDegPerRad, o.max_off_nadir * kDegPerRad, s.t, s.p));
   return std::nullopt;
 }
 

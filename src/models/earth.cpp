@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 
 Eigen::Matrix3d EarthModel::R_IE(double t) const {
@@ -29,7 +31,7 @@ Geodetic CartesianToGeodetic(const Ellipsoid& ell, const Eigen::Vector3d& p) {
   // rxy off the axis has |lat| = 90 deg - ~rxy/a, so only rxy < 1e-17 a keeps this exact to
   // rounding (1e-9 a returned +-90 deg for points up to 6 mm, i.e. 1e-9 rad, from the axis).
   if (rxy < 1e-17 * a) {
-    g.lat = p.z() >= 0 ? M_PI / 2 : -M_PI / 2;
+    g.lat = p.z() >= 0 ? kPi / 2 : -kPi / 2;
     g.h = std::abs(p.z()) - b;
     return g;
   }

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
 
@@ -41,7 +43,7 @@ Orbit Orbit::Keplerian(double mu, const KeplerElements& el) {
   return o;
 }
 
-double Orbit::period() const { return 2.0 * M_PI / n_; }
+double Orbit::period() const { return 2.0 * kPi / n_; }
 
 OrbitState Orbit::StateAt(double t) const {
   const double a = el_.semi_major_axis, e = el_.eccentricity;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
 
@@ -35,7 +37,7 @@ PaperRoute::PaperRoute(const Ellipsoid& ell, double alpha, double k, double l, d
                        double p_end)
     : ell_(ell), alpha_(alpha), k_(k), l_(l), p_begin_(p_begin), p_end_(p_end) {
   if (!(k > 0.0)) throw std::invalid_argument("paper route: k must be > 0");
-  const double p_max = M_PI / k;
+  const double p_max = kPi / k;
   if (!(p_begin > 0.0 && p_begin < p_end && p_end < p_max))
     throw std::invalid_argument(
         fmt::format("paper route: need 0 < p_begin < p_end < pi/k = {:.6g}, got p_begin = {:.6g}, "
@@ -46,7 +48,7 @@ PaperRoute::PaperRoute(const Ellipsoid& ell, double alpha, double k, double l, d
 RouteJet PaperRoute::Evaluate(double p) const {
   using J = Jet<3>;
   const J pj = J::Variable(p);
-  const J phi = M_PI / 2 - k_ * pj;                       // eq. (13)
+  const J phi = kPi / 2 - k_ * pj;                        // eq. (13)
   const J lambda = alpha_ * sin(l_ * pj) / sin(k_ * pj);  // eq. (13)
   J sphi, cphi, slam, clam;
   SinCos(phi, &sphi, &cphi);

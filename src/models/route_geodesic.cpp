@@ -37,6 +37,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/route.hpp"
 
 namespace acsroute {
@@ -47,7 +48,6 @@ constexpr double kMaxNodeStep = 40e3;  // [m] node spacing bound
 constexpr double kShootTol = 1e-7;     // [m] target miss distance of the shooting
 constexpr double kShootAccept = 1e-6;  // [m] largest miss accepted if rounding stalls Newton
 constexpr double kMinChord = 1e-3;     // [m] endpoints closer than this coincide
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 using Series = std::vector<Eigen::Vector3d>;
 
@@ -142,9 +142,9 @@ void CheckEndpoint(const char* name, const LatLon& q) {
   if (!std::isfinite(q.lat) || !std::isfinite(q.lon))
     throw std::invalid_argument(
         fmt::format("geodesic route: {} is not finite (lat = {}, lon = {})", name, q.lat, q.lon));
-  if (std::abs(q.lat) > M_PI / 2)
+  if (std::abs(q.lat) > kPi / 2)
     throw std::invalid_argument(fmt::format(
-        "geodesic route: {}: latitude {:.9g} deg outside [-90, 90]", name, q.lat * kRadToDeg));
+        "geodesic route: {}: latitude {:.9g} deg outside [-90, 90]", name, q.lat * kDegPerRad));
 }
 
 }  // namespace
@@ -163,12 +163,12 @@ GeodesicRoute::GeodesicRoute(const Ellipsoid& ell, LatLon from, LatLon to)
   const Eigen::Vector3d u0(x0.x() / a, x0.y() / a, x0.z() / b),
       u1(x1.x() / a, x1.y() / a, x1.z() / b);
   const double to_antipode = std::atan2(u0.cross(u1).norm(), -u0.dot(u1));
-  const double min_to_antipode = 2 * M_PI * ell.flattening + 0.01;
+  const double min_to_antipode = 2 * kPi * ell.flattening + 0.01;
   if (to_antipode < min_to_antipode)
     throw std::invalid_argument(fmt::format(
         "geodesic route: endpoints nearly antipodal ({:.3f} deg from the antipode of 'from', "
         "need >= {:.3f} deg): the shortest geodesic is not unique or ill-conditioned",
-        to_antipode * kRadToDeg, min_to_antipode * kRadToDeg));
+        to_antipode * kDegPerRad, min_to_antipode * kDegPerRad));
 
   // Tangent basis at x0: e1 along the chord's projection (the great-circle direction on a
   // sphere), e2 completing it. Well defined at the poles too.
@@ -249,8 +249,8 @@ RouteJet GeodesicRoute::Evaluate(double p) const {
 
 std::string GeodesicRoute::Describe() const {
   return fmt::format("geodesic from ({:.6f}, {:.6f}) deg to ({:.6f}, {:.6f}) deg, length {:.3f} m",
-                     from_.lat * kRadToDeg, from_.lon * kRadToDeg, to_.lat * kRadToDeg,
-                     to_.lon * kRadToDeg, length_);
+                     from_.lat * kDegPerRad, from_.lon * kDegPerRad, to_.lat * kDegPerRad,
+                     to_.lon * kDegPerRad, length_);
 }
 
 }  // namespace acsroute

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/route.hpp"
 
 namespace acsroute {
@@ -75,12 +76,10 @@ Jet<3> PolyJet(const std::array<double, 6>& c, const Jet<3>& t) {
 
 /// Wraps an angle difference into (-pi, pi].
 double WrapPi(double x) {
-  double r = std::remainder(x, 2 * M_PI);  // in [-pi, pi]
-  if (r <= -M_PI) r += 2 * M_PI;
+  double r = std::remainder(x, 2 * kPi);  // in [-pi, pi]
+  if (r <= -kPi) r += 2 * kPi;
   return r;
 }
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kPoleMargin = 1e-6;  // [rad] longitude undefined closer to a pole
 constexpr double kMinChord = 1e-3;    // [m] consecutive waypoints closer than this coincide
 
@@ -97,15 +96,15 @@ SplineRoute::SplineRoute(const Ellipsoid& ell, std::vector<LatLon> waypoints)
     if (!std::isfinite(w.lat) || !std::isfinite(w.lon))
       throw std::invalid_argument(fmt::format(
           "spline route: waypoint {} is not finite (lat = {}, lon = {})", i, w.lat, w.lon));
-    if (std::abs(w.lat) > M_PI / 2)
+    if (std::abs(w.lat) > kPi / 2)
       throw std::invalid_argument(
           fmt::format("spline route: waypoint {}: latitude {:.9g} deg outside [-90, 90]", i,
-                      w.lat * kRadToDeg));
-    if (std::abs(w.lat) > M_PI / 2 - kPoleMargin)
+                      w.lat * kDegPerRad));
+    if (std::abs(w.lat) > kPi / 2 - kPoleMargin)
       throw std::invalid_argument(
           fmt::format("spline route: waypoint {}: latitude {:.9g} deg is within 1e-6 rad of a pole "
                       "(longitude undefined there)",
-                      i, w.lat * kRadToDeg));
+                      i, w.lat * kDegPerRad));
   }
 
   // Knots: cumulative chord length of the points on the ellipsoid.
@@ -218,8 +217,8 @@ std::string SplineRoute::Describe() const {
   return fmt::format(
       "quintic spline through {} waypoints from ({:.6f}, {:.6f}) deg to ({:.6f}, {:.6f}) deg, "
       "p in [0, {:.6g}] m (chord length)",
-      waypoints_.size(), a.lat * kRadToDeg, a.lon * kRadToDeg, b.lat * kRadToDeg, b.lon * kRadToDeg,
-      p_end());
+      waypoints_.size(), a.lat * kDegPerRad, a.lon * kDegPerRad, b.lat * kDegPerRad,
+      b.lon * kDegPerRad, p_end());
 }
 
 }  // namespace acsroute

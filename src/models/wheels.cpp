@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
 
@@ -91,7 +93,7 @@ WheelAssembly WheelAssembly::Pyramid4(const Wheels& w, double elevation) {
   WheelAxes axes(3, 4);
   const double cb = std::cos(elevation), sb = std::sin(elevation);
   for (int j = 0; j < 4; ++j) {
-    const double az = j * M_PI / 2;
+    const double az = j * kPi / 2;
     axes.col(j) = Eigen::Vector3d(cb * std::cos(az), cb * std::sin(az), sb);
   }
   return UniformLimits(axes, w);

@@ -7,13 +7,12 @@
 #include <stdexcept>
 
 #include "acsroute/analysis/bounds.hpp"
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/earth.hpp"
 
 namespace acsroute {
 namespace {
-
-constexpr double kDeg = 180.0 / M_PI;
-constexpr double kArcsec = 180.0 * 3600.0 / M_PI;
+constexpr double kArcsec = 180.0 * 3600.0 / kPi;
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 // Limits more than 10x the data's peak are noted off scale (Plot::limit_zoom): within 10x the
 // data still spans >= 1/10 of the frame (~25 px) next to the limit line; beyond, it would be a
@@ -71,14 +70,14 @@ void AppendLatLon(const Ellipsoid& ell, const Eigen::Vector3d& p_E, LatLon* ll) 
     return;
   }
   const Geodetic g = CartesianToGeodetic(ell, p_E);
-  double lon = g.lon * kDeg;
+  double lon = g.lon * kDegPerRad;
   // Unwrap against the last finite longitude so a route across the antimeridian stays one line.
   for (auto it = ll->lon.rbegin(); it != ll->lon.rend(); ++it)
     if (std::isfinite(*it)) {
       lon += 360.0 * std::round((*it - lon) / 360.0);
       break;
     }
-  ll->lat.push_back(g.lat * kDeg);
+  ll->lat.push_back(g.lat * kDegPerRad);
   ll->lon.push_back(lon);
 }
 
@@ -231,7 +230,7 @@ ReportSection SummarySection(const Scenario& sc, const PipelineResult& r, const 
   const ReferenceSummary& ref = r.reference_summary;
   kv.items.push_back({"imaging span", Q(ref.duration, "s")});
   kv.items.push_back({"route length imaged", Q(ref.route_length / 1000.0, "km")});
-  kv.items.push_back({"max off-nadir angle", Q(ref.max_off_nadir * kDeg, "deg")});
+  kv.items.push_back({"max off-nadir angle", Q(ref.max_off_nadir * kDegPerRad, "deg")});
   kv.items.push_back({"min sin(zeta)", N(ref.min_sin_zeta)});
   kv.items.push_back({"max reference rate |w_IR|", Q(ref.max_reference_rate, "rad/s")});
   kv.items.push_back({"range to the target", fmt::format("{} .. {}", Q(ref.min_range / 1000, "km"),
@@ -270,9 +269,10 @@ ReportSection InputsSection(const Scenario& sc) {
   add("orbit", "semi-major axis", FormatQuantity(el.semi_major_axis, "m", 8));
   add("orbit", "eccentricity", N(el.eccentricity));
   add("orbit", "inclination, RAAN",
-      fmt::format("{}, {}", Q(el.inclination * kDeg, "deg"), Q(el.raan * kDeg, "deg")));
+      fmt::format("{}, {}", Q(el.inclination * kDegPerRad, "deg"), Q(el.raan * kDegPerRad, "deg")));
   add("orbit", "arg. of perigee, mean anomaly at t = 0",
-      fmt::format("{}, {}", Q(el.arg_perigee * kDeg, "deg"), Q(el.mean_anomaly * kDeg, "deg")));
+      fmt::format("{}, {}", Q(el.arg_perigee * kDegPerRad, "deg"),
+                  Q(el.mean_anomaly * kDegPerRad, "deg")));
   add("orbit", "period", Q(sc.mission.orbit.period(), "s"));
   const Eigen::Matrix3d& J = sc.mission.spacecraft.J_B;
   add("spacecraft", "inertia J_B diagonal",
@@ -302,7 +302,7 @@ ReportSection InputsSection(const Scenario& sc) {
                   std::isnan(sc.mission.imaging.duration) ? "to the route's end"
                                                           : Q(sc.mission.imaging.duration, "s")));
   add("route", "sample interval", Q(sc.mission.imaging.sample_interval, "s"));
-  add("limits", "max off-nadir angle", Q(sc.mission.limits.max_off_nadir * kDeg, "deg"));
+  add("limits", "max off-nadir angle", Q(sc.mission.limits.max_off_nadir * kDegPerRad, "deg"));
   add("limits", "min sin(zeta)", N(sc.mission.limits.min_sin_zeta));
   const DisturbanceModel& d = sc.mission.disturbances;
   add("disturbances", "gravity gradient", d.gravity_gradient ? "on" : "off");
@@ -353,8 +353,8 @@ ReportSection ChecksSection(const Scenario& sc, const PipelineResult& r) {
     std::string lat = "-", lon = "-";
     if (c.worst_p_EoT_E.norm() > 0) {
       const Geodetic g = CartesianToGeodetic(sc.mission.earth.ellipsoid, c.worst_p_EoT_E);
-      lat = fmt::format("{:.4f}", g.lat * kDeg);
-      lon = fmt::format("{:.4f}", g.lon * kDeg);
+      lat = fmt::format("{:.4f}", g.lat * kDegPerRad);
+      lon = fmt::format("{:.4f}", g.lon * kDegPerRad);
     }
     const std::string result = c.passed ? (c.hard ? "pass" : "pass (estimate)")
                                         : (c.hard ? "FAIL" : "exceeded (estimate)");

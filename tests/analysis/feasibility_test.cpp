@@ -5,10 +5,10 @@
 
 #include <cmath>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 /// A circle on a sphere of radius R: the set of points at angular distance theta from the unit
 /// axis `c`, parameterised by the angle p around the axis. 3D curvature 1/(R sin theta).
@@ -43,11 +43,11 @@ TEST(Feasibility, CurvatureOfParallelMeridianAndSmallCircleMatchesClosedForms) {
   const double R = 6371e3;
   // A parallel at latitude phi is a circle of radius R cos(phi) about the polar axis.
   for (double phi : {0.0, 30.0, 60.0, 80.0}) {
-    const SmallCircleRoute parallel(R, Eigen::Vector3d::UnitZ(), (90.0 - phi) * kDeg);
+    const SmallCircleRoute parallel(R, Eigen::Vector3d::UnitZ(), (90.0 - phi) * kRadPerDeg);
     for (double p : {0.0, 1.0, 2.5}) {
       const Eigen::Vector3d k = RouteCurvature_E(parallel, p);
       // Rounding only: curvature from products of ~1e7 m quantities, relative ~1e-15.
-      EXPECT_NEAR(k.norm(), 1.0 / (R * std::cos(phi * kDeg)), 1e-14 / R) << phi;
+      EXPECT_NEAR(k.norm(), 1.0 / (R * std::cos(phi * kRadPerDeg)), 1e-14 / R) << phi;
       // kappa = tau x tau' / |tau|^3 is the curvature times the binormal: along the circle's
       // axis, here the polar axis (sign: the circle runs anticlockwise about +z).
       EXPECT_GT(k.normalized().z(), 1 - 1e-12);
@@ -59,8 +59,8 @@ TEST(Feasibility, CurvatureOfParallelMeridianAndSmallCircleMatchesClosedForms) {
   for (double p : {0.003, 0.01, 0.025})
     EXPECT_NEAR(RouteCurvature_E(meridian, p).norm(), 1.0 / R, 1e-14 / R);
   // A small circle of angular radius 5 deg about an arbitrary axis.
-  const SmallCircleRoute small(R, Eigen::Vector3d(1, 2, 3), 5 * kDeg);
-  EXPECT_NEAR(RouteCurvature_E(small, 0.7).norm(), 1.0 / (R * std::sin(5 * kDeg)), 1e-13 / R);
+  const SmallCircleRoute small(R, Eigen::Vector3d(1, 2, 3), 5 * kRadPerDeg);
+  EXPECT_NEAR(RouteCurvature_E(small, 0.7).norm(), 1.0 / (R * std::sin(5 * kRadPerDeg)), 1e-13 / R);
 }
 
 TEST(Feasibility, OmegaMaxAndBound12WithThePapersNumbers) {
@@ -86,14 +86,15 @@ TEST(Feasibility, OmegaMaxAndBound12WithThePapersNumbers) {
 /// stays at nadir: the body rotates at constant w_IB_B = (0, 0, -n) (guidance test).
 struct NadirSetup {
   EarthModel earth;
-  Orbit orbit = Orbit::Circular(3.986004418e14, 7.0e6, 90 * kDeg, 180 * kDeg, 120 * kDeg);
+  Orbit orbit =
+      Orbit::Circular(3.986004418e14, 7.0e6, 90 * kRadPerDeg, 180 * kRadPerDeg, 120 * kRadPerDeg);
   Spacecraft sc;
   PaperRoute route;
   ReferenceOptions ro;
   DisturbanceModel dist;
   NadirSetup()
       : route(Ellipsoid{6371e3, 0.0}, 0.0, 100, 1000,
-              PaperRoute::ParameterAtLatitude(100, 60 * kDeg),
+              PaperRoute::ParameterAtLatitude(100, 60 * kRadPerDeg),
               PaperRoute::ParameterAtLatitude(100, 0.0)) {
     earth.ellipsoid = {6371e3, 0.0};
     earth.rotation_rate = 0.0;
@@ -212,10 +213,10 @@ TEST(Feasibility, MarginsAndVerdictOnFeasibleMarginalAndInfeasibleWheels) {
 
 TEST(Feasibility, GeometryFailureMakesTheVerdictInfeasibleWithRealValues) {
   NadirSetup s;
-  s.ro.max_off_nadir = 1e-3 * kDeg;  // nadir pointing passes (off-nadir ~1e-12)...
+  s.ro.max_off_nadir = 1e-3 * kRadPerDeg;  // nadir pointing passes (off-nadir ~1e-12)...
   EXPECT_TRUE(s.Run().feasible);
-  s.orbit =
-      Orbit::Circular(3.986004418e14, 7.0e6, 90 * kDeg, 180 * kDeg, 119 * kDeg);  // ...1 deg behind
+  s.orbit = Orbit::Circular(3.986004418e14, 7.0e6, 90 * kRadPerDeg, 180 * kRadPerDeg,
+                            119 * kRadPerDeg);  // ...1 deg behind
   const FeasibilityResult r = s.Run();
   EXPECT_FALSE(r.feasible);
   ASSERT_TRUE(r.geometry_failure);

@@ -5,22 +5,23 @@
 
 #include <cmath>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 /// The paper's sec. 4 set-up as in scenarios/paper-l1000.json (built here without the loader so
 /// this module's tests stand alone).
 struct PaperSetup {
   EarthModel earth;
-  Orbit orbit = Orbit::Circular(3.986004418e14, 7.0e6, 90 * kDeg, 180 * kDeg, 117.75 * kDeg);
+  Orbit orbit = Orbit::Circular(3.986004418e14, 7.0e6, 90 * kRadPerDeg, 180 * kRadPerDeg,
+                                117.75 * kRadPerDeg);
   Camera camera;  // f = 6 m, V = 0.05 m/s
   PaperRoute route;
   ReferenceOptions options;
   explicit PaperSetup(double l = 1000)
       : route(Ellipsoid::Krasovsky1940(), 0.05, 100, l,
-              PaperRoute::ParameterAtLatitude(100, 60 * kDeg), 0.031) {
+              PaperRoute::ParameterAtLatitude(100, 60 * kRadPerDeg), 0.031) {
     earth.ellipsoid = Ellipsoid::Krasovsky1940();
     options.duration = 300;
     options.min_sin_zeta = 0.5;
@@ -138,13 +139,14 @@ TEST(Guidance, NadirTrackingOnNonRotatingSphereRotatesAtOrbitalRate) {
   earth.ellipsoid = {6371e3, 0.0};
   earth.rotation_rate = 0.0;
   const double r = 7.0e6, R = earth.ellipsoid.a;
-  const Orbit orbit = Orbit::Circular(earth.mu, r, 90 * kDeg, 180 * kDeg, 120 * kDeg);
+  const Orbit orbit =
+      Orbit::Circular(earth.mu, r, 90 * kRadPerDeg, 180 * kRadPerDeg, 120 * kRadPerDeg);
   const double n = orbit.mean_motion();
   Camera camera;
   camera.image_velocity = camera.focal_length * n * R / (r - R);
   const double k = 100;
   const PaperRoute route(earth.ellipsoid, 0.0, k, 1000,
-                         PaperRoute::ParameterAtLatitude(k, 60 * kDeg),
+                         PaperRoute::ParameterAtLatitude(k, 60 * kRadPerDeg),
                          PaperRoute::ParameterAtLatitude(k, 0.0));
   ReferenceOptions o;
   o.duration = 200;
@@ -211,7 +213,7 @@ TEST(Guidance, DenseOutputMatchesDirectSamples) {
 
 TEST(Guidance, ReportsOffNadirAboveLimitWithTimeAndParameter) {
   PaperSetup ps;
-  ps.options.max_off_nadir = 20 * kDeg;  // the start looks ~29 deg forward
+  ps.options.max_off_nadir = 20 * kRadPerDeg;  // the start looks ~29 deg forward
   const ReferenceGenerator gen = ps.gen();
   const ReferenceTrajectory traj = SynthesizeReference(gen, ps.options);
   ASSERT_TRUE(traj.failure);
@@ -226,7 +228,7 @@ TEST(Guidance, ReportsOffNadirAboveLimitWithTimeAndParameter) {
 
 TEST(Guidance, ReportsOffNadirLaterInTheSpan) {
   PaperSetup ps;
-  ps.options.max_off_nadir = 32 * kDeg;  // passes at the start (29.4 deg), fails near the end
+  ps.options.max_off_nadir = 32 * kRadPerDeg;  // passes at the start (29.4 deg), fails near the end
   const ReferenceGenerator gen = ps.gen();
   const ReferenceTrajectory traj = SynthesizeReference(gen, ps.options);
   ASSERT_TRUE(traj.failure);
@@ -235,8 +237,8 @@ TEST(Guidance, ReportsOffNadirLaterInTheSpan) {
   ASSERT_FALSE(traj.samples.empty());
   // The samples stop right before the failure.
   EXPECT_NEAR(traj.samples.back().t, traj.failure->t - ps.options.sample_interval, 1e-9);
-  EXPECT_LE(traj.samples.back().off_nadir, 32 * kDeg);
-  EXPECT_GT(traj.failure->value, 32 * kDeg);
+  EXPECT_LE(traj.samples.back().off_nadir, 32 * kRadPerDeg);
+  EXPECT_GT(traj.failure->value, 32 * kRadPerDeg);
 }
 
 TEST(Guidance, ReportsSinZetaBelowLimit) {
@@ -253,7 +255,8 @@ TEST(Guidance, ReportsSinZetaBelowLimit) {
 TEST(Guidance, ReportsTargetBelowHorizon) {
   PaperSetup ps;
   // Satellite on the far side of the Earth (argument of latitude + 180 deg).
-  ps.orbit = Orbit::Circular(ps.earth.mu, 7.0e6, 90 * kDeg, 180 * kDeg, (117.75 + 180) * kDeg);
+  ps.orbit = Orbit::Circular(ps.earth.mu, 7.0e6, 90 * kRadPerDeg, 180 * kRadPerDeg,
+                             (117.75 + 180) * kRadPerDeg);
   const ReferenceGenerator gen = ps.gen();
   const ReferenceTrajectory traj = SynthesizeReference(gen, ps.options);
   ASSERT_TRUE(traj.failure);
@@ -288,8 +291,8 @@ TEST(Guidance, ReportsDegenerateTangentWithoutNaN) {
 TEST(Guidance, ReportsRouteEndedBeforeDuration) {
   PaperSetup ps;
   ps.route = PaperRoute(Ellipsoid::Krasovsky1940(), 0.05, 100, 1000,
-                        PaperRoute::ParameterAtLatitude(100, 60 * kDeg),
-                        PaperRoute::ParameterAtLatitude(100, 58 * kDeg));
+                        PaperRoute::ParameterAtLatitude(100, 60 * kRadPerDeg),
+                        PaperRoute::ParameterAtLatitude(100, 58 * kRadPerDeg));
   const ReferenceGenerator gen = ps.gen();
   const ReferenceTrajectory traj = SynthesizeReference(gen, ps.options);
   ASSERT_TRUE(traj.failure);
@@ -302,8 +305,8 @@ TEST(Guidance, ReportsRouteEndedBeforeDuration) {
 TEST(Guidance, WithoutDurationStopsAtRouteEnd) {
   PaperSetup ps;
   ps.route = PaperRoute(Ellipsoid::Krasovsky1940(), 0.05, 100, 1000,
-                        PaperRoute::ParameterAtLatitude(100, 60 * kDeg),
-                        PaperRoute::ParameterAtLatitude(100, 58 * kDeg));
+                        PaperRoute::ParameterAtLatitude(100, 60 * kRadPerDeg),
+                        PaperRoute::ParameterAtLatitude(100, 58 * kRadPerDeg));
   ps.options.duration = NAN;
   const ReferenceGenerator gen = ps.gen();
   const ReferenceTrajectory traj = SynthesizeReference(gen, ps.options);
@@ -326,7 +329,7 @@ TEST(Guidance, OptionsValidationNamesTheKey) {
     EXPECT_STREQ(e.what(), "imaging.step_s = 0.5: must be > 0 and <= sample_interval_s = 0.1");
   }
   o = ReferenceOptions{};
-  o.max_off_nadir = 95 * kDeg;
+  o.max_off_nadir = 95 * kRadPerDeg;
   EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 

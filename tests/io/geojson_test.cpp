@@ -11,6 +11,7 @@
 
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/scenario.hpp"
+#include "acsroute/math/angles.hpp"
 
 namespace acsroute {
 namespace {
@@ -19,7 +20,6 @@ using nlohmann::json;
 
 const std::filesystem::path kGeoJsonDir =
     std::filesystem::path(ACSROUTE_SOURCE_DIR) / "tests/data/geojson";
-constexpr double kDeg = M_PI / 180.0;
 
 json LineString(json coordinates) {
   return {{"type", "LineString"}, {"coordinates", std::move(coordinates)}};
@@ -44,21 +44,21 @@ std::string ErrorOf(const json& doc) {
 TEST(GeoJsonTest, BareLineStringIsLongitudeFirstInDegrees) {
   const auto w = ParseGeoJsonLineString(LineString({{30, 60}, {-45.5, -10}}), "r.geojson");
   ASSERT_EQ(w.size(), 2u);
-  EXPECT_DOUBLE_EQ(w[0].lat, 60 * kDeg);
-  EXPECT_DOUBLE_EQ(w[0].lon, 30 * kDeg);
-  EXPECT_DOUBLE_EQ(w[1].lat, -10 * kDeg);
-  EXPECT_DOUBLE_EQ(w[1].lon, -45.5 * kDeg);
+  EXPECT_DOUBLE_EQ(w[0].lat, 60 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(w[0].lon, 30 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(w[1].lat, -10 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(w[1].lon, -45.5 * kRadPerDeg);
 }
 
 TEST(GeoJsonTest, AltitudeIsIgnored) {
   const auto w = ParseGeoJsonLineString(LineString({{30, 60, 1500}, {31, 61, -20}}), "r.geojson");
-  EXPECT_DOUBLE_EQ(w[0].lat, 60 * kDeg);
-  EXPECT_DOUBLE_EQ(w[1].lon, 31 * kDeg);
+  EXPECT_DOUBLE_EQ(w[0].lat, 60 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(w[1].lon, 31 * kRadPerDeg);
 }
 
 TEST(GeoJsonTest, FeatureWithLineString) {
   const auto w = ParseGeoJsonLineString(Feature(LineString({{1, 2}, {3, 4}})), "r.geojson");
-  EXPECT_DOUBLE_EQ(w[1].lat, 4 * kDeg);
+  EXPECT_DOUBLE_EQ(w[1].lat, 4 * kRadPerDeg);
 }
 
 TEST(GeoJsonTest, CollectionWithOneLineStringIgnoresOtherGeometries) {
@@ -184,7 +184,7 @@ TEST(GeoJsonTest, FeatureCollectionIdsAndOrder) {
   EXPECT_EQ(set[2].id, "north strip");  // properties.name
   EXPECT_EQ(set[3].id, "feature-4");    // index in "features" (the Point at 2 is skipped)
   EXPECT_EQ(set[2].waypoints.size(), 3u);
-  EXPECT_DOUBLE_EQ(set[3].waypoints[0].lon, -179.5 * kDeg);
+  EXPECT_DOUBLE_EQ(set[3].waypoints[0].lon, -179.5 * kRadPerDeg);
 }
 
 TEST(GeoJsonTest, FeatureCollectionRejectsDuplicateIds) {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "acsroute/io/input_error.hpp"
+#include "acsroute/math/angles.hpp"
 
 namespace acsroute {
 namespace {
@@ -60,8 +61,6 @@ Caught LoadErrorOf(const std::filesystem::path& path) {
   return {};
 }
 
-constexpr double kDeg = M_PI / 180.0;
-
 // ---------------------------------------------------------------------------------------------
 // Valid scenarios.
 
@@ -81,12 +80,12 @@ TEST(ScenarioTest, LoadsPaperScenarioInSiUnitsAndRadians) {
   const KeplerElements& el = s.mission.orbit.elements();
   EXPECT_EQ(el.semi_major_axis, 7.0e6);
   EXPECT_EQ(el.eccentricity, 0.0);
-  EXPECT_DOUBLE_EQ(el.inclination, M_PI / 2);
-  EXPECT_DOUBLE_EQ(el.raan, M_PI);
-  EXPECT_DOUBLE_EQ(el.mean_anomaly, 2 * M_PI / 3);
+  EXPECT_DOUBLE_EQ(el.inclination, kPi / 2);
+  EXPECT_DOUBLE_EQ(el.raan, kPi);
+  EXPECT_DOUBLE_EQ(el.mean_anomaly, 2 * kPi / 3);
   // raan 180 deg, i = 90 deg, u = 120 deg: over latitude 60 deg, longitude 0, heading south.
   const OrbitState st = s.mission.orbit.StateAt(0.0);
-  EXPECT_NEAR(std::asin(st.p_IoS_I.z() / st.p_IoS_I.norm()), 60 * kDeg, 1e-12);
+  EXPECT_NEAR(std::asin(st.p_IoS_I.z() / st.p_IoS_I.norm()), 60 * kRadPerDeg, 1e-12);
   EXPECT_NEAR(st.p_IoS_I.y(), 0.0, 1e-6);
   EXPECT_LT(st.v_IoS_I.z(), 0.0);
   // Satellite.
@@ -101,17 +100,17 @@ TEST(ScenarioTest, LoadsPaperScenarioInSiUnitsAndRadians) {
   EXPECT_EQ(s.mission.spacecraft.wheels.max_momentum, WheelVector::Constant(3, 0.05));
   // Route: p from the geocentric latitudes, p = (pi/2 - phi) / k.
   ASSERT_NE(s.mission.route, nullptr);
-  EXPECT_DOUBLE_EQ(s.mission.route->p_begin(), (M_PI / 2 - 60 * kDeg) / 100);
-  EXPECT_DOUBLE_EQ(s.mission.route->p_end(), (M_PI / 2 + 60 * kDeg) / 100);
+  EXPECT_DOUBLE_EQ(s.mission.route->p_begin(), (kPi / 2 - 60 * kRadPerDeg) / 100);
+  EXPECT_DOUBLE_EQ(s.mission.route->p_end(), (kPi / 2 + 60 * kRadPerDeg) / 100);
   const Eigen::Vector3d p0 = s.mission.route->Evaluate(s.mission.route->p_begin()).c[0];
-  EXPECT_NEAR(std::atan2(p0.z(), p0.head<2>().norm()), 60 * kDeg, 1e-12);
+  EXPECT_NEAR(std::atan2(p0.z(), p0.head<2>().norm()), 60 * kRadPerDeg, 1e-12);
   // Imaging and limits, and the options handed to the reference synthesis.
   const ReferenceOptions o = s.reference_options();
   EXPECT_EQ(o.t_start, 0.0);
   EXPECT_EQ(o.duration, 60.0);
   EXPECT_EQ(o.sample_interval, 0.1);
   EXPECT_EQ(o.step, 0.05);
-  EXPECT_DOUBLE_EQ(o.max_off_nadir, M_PI / 4);
+  EXPECT_DOUBLE_EQ(o.max_off_nadir, kPi / 4);
   EXPECT_DOUBLE_EQ(o.min_sin_zeta, std::sqrt(3.0) / 2);
   EXPECT_NO_THROW(o.Validate());
   // No control section: gains are not given (a later tune chooses them).
@@ -140,10 +139,10 @@ TEST(ScenarioTest, DefaultsWhenOptionalSectionsAreAbsent) {
   EXPECT_TRUE(std::isnan(s.mission.imaging.duration));  // until the route ends
   EXPECT_EQ(s.mission.imaging.sample_interval, 0.1);
   EXPECT_EQ(s.mission.imaging.step, 0.1);
-  EXPECT_DOUBLE_EQ(s.mission.limits.max_off_nadir, M_PI / 4);
+  EXPECT_DOUBLE_EQ(s.mission.limits.max_off_nadir, kPi / 4);
   EXPECT_DOUBLE_EQ(s.mission.limits.min_sin_zeta, std::sqrt(3.0) / 2);
   EXPECT_DOUBLE_EQ(s.mission.route->p_end(),
-                   (M_PI / 2 + 89 * kDeg) / 100);  // end_latitude_deg = -89
+                   (kPi / 2 + 89 * kRadPerDeg) / 100);  // end_latitude_deg = -89
   EXPECT_EQ(s.description, "");
 }
 
@@ -165,7 +164,7 @@ TEST(ScenarioTest, Wgs84AndCustomEarth) {
   Scenario s = Parse(doc);
   EXPECT_EQ(s.mission.earth.ellipsoid.a, 6378137.0);
   EXPECT_EQ(s.mission.earth.ellipsoid.flattening, 1.0 / 298.257223563);
-  EXPECT_DOUBLE_EQ(s.mission.earth.greenwich_angle_t0, M_PI / 2);
+  EXPECT_DOUBLE_EQ(s.mission.earth.greenwich_angle_t0, kPi / 2);
 
   doc["earth"] = {{"model", "custom"}, {"semi_major_axis_m", 6371000}, {"flattening", 0}};
   s = Parse(doc);
@@ -195,12 +194,12 @@ TEST(ScenarioTest, KeplerianTrueAnomalyConvertedToMean) {
   EXPECT_NEAR(s.mission.orbit.elements().mean_anomaly, E - e * std::sin(E), 1e-15);
   // Independent check through the orbit itself: the satellite sits on the semi-latus rectum.
   const Eigen::Vector3d r = s.mission.orbit.StateAt(0.0).p_IoS_I;
-  EXPECT_NEAR(std::atan2(r.y(), r.x()), M_PI / 2, 1e-12);
+  EXPECT_NEAR(std::atan2(r.y(), r.x()), kPi / 2, 1e-12);
   EXPECT_NEAR(r.norm(), 7.2e6 * (1 - e * e), 1e-6);
 
   doc["orbit"].erase("true_anomaly_deg");
   doc["orbit"]["mean_anomaly_deg"] = 45;
-  EXPECT_DOUBLE_EQ(Parse(doc).mission.orbit.elements().mean_anomaly, M_PI / 4);
+  EXPECT_DOUBLE_EQ(Parse(doc).mission.orbit.elements().mean_anomaly, kPi / 4);
 }
 
 TEST(ScenarioTest, QuaternionCameraMountIsWxyz) {
@@ -224,8 +223,8 @@ TEST(ScenarioTest, WaypointRouteIsLatitudeFirst) {
   json doc = ValidDoc();
   doc["route"] = {{"type", "waypoints"}, {"points_deg", {{60, 30}, {60.5, 30.5}, {61, 31}}}};
   const Scenario s = Parse(doc);
-  const Eigen::Vector3d expected =
-      GeodeticToCartesian(s.mission.earth.ellipsoid, Geodetic{60 * kDeg, 30 * kDeg, 0.0});
+  const Eigen::Vector3d expected = GeodeticToCartesian(
+      s.mission.earth.ellipsoid, Geodetic{60 * kRadPerDeg, 30 * kRadPerDeg, 0.0});
   EXPECT_LT((s.mission.route->Evaluate(s.mission.route->p_begin()).c[0] - expected).norm(), 1e-6);
 }
 
@@ -233,8 +232,8 @@ TEST(ScenarioTest, GeoJsonRouteResolvesAgainstScenarioDirectory) {
   const Scenario s = LoadScenario(kScenarioDir / "geojson_route.json");
   EXPECT_EQ(s.name, "geojson_route");
   // Longitude first in GeoJSON: [30, 60] is latitude 60, longitude 30.
-  const Eigen::Vector3d expected =
-      GeodeticToCartesian(s.mission.earth.ellipsoid, Geodetic{60 * kDeg, 30 * kDeg, 0.0});
+  const Eigen::Vector3d expected = GeodeticToCartesian(
+      s.mission.earth.ellipsoid, Geodetic{60 * kRadPerDeg, 30 * kRadPerDeg, 0.0});
   EXPECT_LT((s.mission.route->Evaluate(s.mission.route->p_begin()).c[0] - expected).norm(), 1e-6);
   EXPECT_EQ(s.mission.spacecraft.wheels.min_torque, WheelVector::Zero(3));  // default
 }
@@ -243,8 +242,8 @@ TEST(ScenarioTest, GeodesicRoute) {
   json doc = ValidDoc();
   doc["route"] = {{"type", "geodesic"}, {"from_deg", {60, 30}}, {"to_deg", {50, 31}}};
   const Scenario s = Parse(doc);
-  const Eigen::Vector3d to =
-      GeodeticToCartesian(s.mission.earth.ellipsoid, Geodetic{50 * kDeg, 31 * kDeg, 0.0});
+  const Eigen::Vector3d to = GeodeticToCartesian(s.mission.earth.ellipsoid,
+                                                 Geodetic{50 * kRadPerDeg, 31 * kRadPerDeg, 0.0});
   // The shooting solves the boundary-value problem; 1 mm at the far end is ample for a planner.
   EXPECT_LT((s.mission.route->Evaluate(s.mission.route->p_end()).c[0] - to).norm(), 1e-3);
 }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/orbit.hpp"
 
 namespace acsroute {
@@ -118,7 +119,7 @@ TEST(IntegratorDormandPrince, ReachesToleranceOnOscillator) {
     monotone = monotone && t > t_prev;
     t_prev = t;
   };
-  const double T = 10 * M_PI;  // 5 periods
+  const double T = 10 * kPi;  // 5 periods
   long steps[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
     const double tol = k == 0 ? 1e-6 : 1e-10;

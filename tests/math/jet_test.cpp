@@ -13,6 +13,8 @@
 #include <cmath>
 #include <limits>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
 
@@ -221,7 +223,7 @@ TEST(Jet, RotateZOfConstantVectorAtConstantRateMatchesClosedForm) {
   const VJet<5> r = RotateZ(th, VJet<5>::Constant(Eigen::Vector3d(1, 0, 2)));
   for (int k = 0; k <= 5; ++k) {
     const Eigen::Vector3d d = r.Derivative(k);
-    const double a = th0 + k * M_PI / 2, wk = std::pow(w, k);
+    const double a = th0 + k * kPi / 2, wk = std::pow(w, k);
     ExpectClose(d.x(), wk * std::cos(a));
     ExpectClose(d.y(), wk * std::sin(a));
     EXPECT_EQ(d.z(), k == 0 ? 2.0 : 0.0);
@@ -277,7 +279,7 @@ TEST(Jet, ZeroOrderJetIsPlainArithmetic) {
   EXPECT_EQ(Dot(v, v).value(), 25.0);
   EXPECT_EQ(Cross(v, VJet<0>::Constant(Eigen::Vector3d::UnitY())).value(),
             Eigen::Vector3d(-4, 0, 3));
-  const Eigen::Vector3d rz = RotateZ(Jet<0>::Constant(M_PI / 2), v).value();
+  const Eigen::Vector3d rz = RotateZ(Jet<0>::Constant(kPi / 2), v).value();
   EXPECT_NEAR(rz.x(), 0.0, 3 * kEps);  // 3 * cos(fl(pi/2)) ~ 2e-16
   EXPECT_EQ(rz.y(), 3.0);
   EXPECT_EQ(rz.z(), 4.0);

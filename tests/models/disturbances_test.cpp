@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
 
@@ -15,7 +17,7 @@ TEST(Disturbances, GravityGradientMatchesHandCalculation) {
   // r_B = r (cos th, 0, sin th), J = diag(Jx, Jy, Jz): r x J r = r^2 (0, (Jx - Jz) sin th cos th,
   // 0), so M = 3 mu / r^3 (Jx - Jz) sin th cos th along y. At th = 45 deg, r = 7000 km, the paper's
   // diagonal: 3 * 3.986004418e14 / 3.43e20 * 0.2 * 0.5 = 3.48630e-7 N m.
-  const double mu = 3.986004418e14, r = 7.0e6, th = M_PI / 4;
+  const double mu = 3.986004418e14, r = 7.0e6, th = kPi / 4;
   const Eigen::Matrix3d J = Eigen::Vector3d(0.7, 0.579, 0.5).asDiagonal();
   const Eigen::Vector3d M =
       GravityGradientTorque_B(mu, r * Eigen::Vector3d(std::cos(th), 0, std::sin(th)), J);

@@ -10,11 +10,12 @@
 #include <limits>
 #include <vector>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kDeg = M_PI / 180.0;
 
 /// Residual of the ellipsoid equation (x^2 + y^2)/a^2 + z^2/b^2 - 1 (dimensionless).
 double EllipsoidResidual(const Ellipsoid& ell, const Eigen::Vector3d& p) {
@@ -95,7 +96,7 @@ TEST(EarthRotation, R_IE_RotatesAboutZByGreenwichAngle) {
 TEST(EarthRotation, R_IE_IsPeriodicWithTheSiderealDay) {
   EarthModel earth;
   earth.greenwich_angle_t0 = 0.3;
-  const double T = 2 * M_PI / earth.rotation_rate;
+  const double T = 2 * kPi / earth.rotation_rate;
   // Omega * (2 pi / Omega) = 2 pi (1 + d), |d| <= kEps (two roundings): an angle error 2 pi kEps,
   // plus the rounding of theta0 + 2 pi (ulp(6.6)/2 = 2 kEps) and of cos/sin (1 kEps): ~10 kEps.
   EXPECT_LE((earth.R_IE(T) - earth.R_IE(0)).cwiseAbs().maxCoeff(), 16 * kEps);
@@ -138,15 +139,15 @@ TEST(EarthGeodetic, KnownPointsOnTheAxes) {
     // cos(fl(pi/2)) = 6.1e-17 and sin(fl(pi)) = 1.2e-16 are not 0: the "zero" components are
     // a * 6.1e-17 resp. a * 1.2e-16 (< 1e-9 m), bounded by 1e-16 a resp. 1.3e-16 a. The pole's z =
     // nu (1 - e2) = a sqrt(1 - e2) = b after ~4 roundings: 4 ulp(b).
-    const Eigen::Vector3d y = GeodeticToCartesian(ell, {0, M_PI / 2, 0});
+    const Eigen::Vector3d y = GeodeticToCartesian(ell, {0, kPi / 2, 0});
     EXPECT_NEAR(y.x(), 0.0, 1e-16 * a);
     EXPECT_EQ(y.y(), a);
     EXPECT_EQ(y.z(), 0.0);
-    const Eigen::Vector3d w = GeodeticToCartesian(ell, {0, M_PI, 0});
+    const Eigen::Vector3d w = GeodeticToCartesian(ell, {0, kPi, 0});
     EXPECT_EQ(w.x(), -a);
     EXPECT_NEAR(w.y(), 0.0, 1.3e-16 * a);
     for (double sign : {1.0, -1.0}) {
-      const Eigen::Vector3d pole = GeodeticToCartesian(ell, {sign * M_PI / 2, 0.0, 0.0});
+      const Eigen::Vector3d pole = GeodeticToCartesian(ell, {sign * kPi / 2, 0.0, 0.0});
       EXPECT_NEAR(pole.x(), 0.0, 1e-16 * a);
       EXPECT_EQ(pole.y(), 0.0);
       EXPECT_NEAR(pole.z(), sign * b, 4 * kEps * b);
@@ -160,7 +161,7 @@ TEST(EarthGeodetic, KnownPointsOnTheAxes) {
     // On the polar axis: lat = +-pi/2 and h = |z| - b, exactly.
     for (double sign : {1.0, -1.0}) {
       const Geodetic n = CartesianToGeodetic(ell, {0, 0, sign * (b + 500.0)});
-      EXPECT_EQ(n.lat, sign * M_PI / 2);
+      EXPECT_EQ(n.lat, sign * kPi / 2);
       EXPECT_EQ(n.h, (b + 500.0) - b);
     }
     // The centre: no NaN (h = -b, on the polar-axis branch).
@@ -201,16 +202,16 @@ void ExpectRoundTrip(const Ellipsoid& ell, const Geodetic& g, bool check_lon) {
   const Geodetic back = CartesianToGeodetic(ell, p);
   const RoundTripTolerance tol = RoundTripTol(ell, g);
   EXPECT_NEAR(back.lat, g.lat, tol.lat)
-      << "lat " << g.lat / kDeg << " lon " << g.lon / kDeg << " h " << g.h;
+      << "lat " << g.lat / kRadPerDeg << " lon " << g.lon / kRadPerDeg << " h " << g.h;
   if (check_lon) {
-    EXPECT_NEAR(std::remainder(back.lon - g.lon, 2 * M_PI), 0.0, tol.lon)
-        << "lat " << g.lat / kDeg << " lon " << g.lon / kDeg << " h " << g.h;
+    EXPECT_NEAR(std::remainder(back.lon - g.lon, 2 * kPi), 0.0, tol.lon)
+        << "lat " << g.lat / kRadPerDeg << " lon " << g.lon / kRadPerDeg << " h " << g.h;
   }
-  EXPECT_NEAR(back.h, g.h, tol.h) << "lat " << g.lat / kDeg << " lon " << g.lon / kDeg << " h "
-                                  << g.h;
-  EXPECT_LE(std::abs(back.lat), M_PI / 2);
-  EXPECT_GT(back.lon, -M_PI);
-  EXPECT_LE(back.lon, M_PI);
+  EXPECT_NEAR(back.h, g.h, tol.h) << "lat " << g.lat / kRadPerDeg << " lon " << g.lon / kRadPerDeg
+                                  << " h " << g.h;
+  EXPECT_LE(std::abs(back.lat), kPi / 2);
+  EXPECT_GT(back.lon, -kPi);
+  EXPECT_LE(back.lon, kPi);
 }
 
 TEST(EarthGeodetic, RoundTripOverGridOfLatitudeLongitudeAndHeight) {
@@ -218,12 +219,13 @@ TEST(EarthGeodetic, RoundTripOverGridOfLatitudeLongitudeAndHeight) {
   for (const Ellipsoid& ell : BothEllipsoids()) {
     for (int ilat = -24; ilat <= 24; ++ilat) {
       // 3.75 deg steps, which include the branch switch region of the height formula (84.26 deg).
-      const double lat = ilat * 3.75 * kDeg;
+      const double lat = ilat * 3.75 * kRadPerDeg;
       for (int ilon = -11; ilon <= 12; ++ilon) {
-        const double lon = ilon * 15.0 * kDeg + 0.1;  // avoid only the trivial multiples of 90 deg
+        const double lon =
+            ilon * 15.0 * kRadPerDeg + 0.1;  // avoid only the trivial multiples of 90 deg
         for (double h : heights) {
           // At the poles the longitude is not defined by the point.
-          ExpectRoundTrip(ell, {lat, std::remainder(lon, 2 * M_PI), h}, std::abs(ilat) != 24);
+          ExpectRoundTrip(ell, {lat, std::remainder(lon, 2 * kPi), h}, std::abs(ilat) != 24);
         }
       }
     }
@@ -237,7 +239,7 @@ TEST(EarthGeodetic, RoundTripResolvesLatitudeWithinMillimetresOfThePole) {
     for (double d : {1e-8, 1e-9, 1e-10, 1e-11, 1e-12}) {
       for (double sign : {1.0, -1.0}) {
         for (double h : {0.0, 700e3, 36.0e6}) {
-          ExpectRoundTrip(ell, {sign * (M_PI / 2 - d), 0.7, h}, true);
+          ExpectRoundTrip(ell, {sign * (kPi / 2 - d), 0.7, h}, true);
         }
       }
     }
@@ -248,13 +250,13 @@ TEST(EarthGeodetic, SurfaceNormalIsTheGeodeticUpDirection) {
   for (const Ellipsoid& ell : BothEllipsoids()) {
     for (int ilat = -12; ilat <= 12; ++ilat) {
       for (int ilon = -6; ilon <= 6; ++ilon) {
-        const double lat = ilat * 7.5 * kDeg, lon = ilon * 30.0 * kDeg + 0.05;
+        const double lat = ilat * 7.5 * kRadPerDeg, lon = ilon * 30.0 * kRadPerDeg + 0.05;
         const Eigen::Vector3d up(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon),
                                  std::sin(lat));
         const Eigen::Vector3d n = SurfaceNormal(ell, GeodeticToCartesian(ell, {lat, lon, 0}));
         // Position: 3 kEps relative; gradient (x/a^2, y/a^2, z/b^2): 2 more; normalisation: 3
         // more; 'up': 2. The direction then agrees to ~10 kEps; allowed 16 kEps.
-        EXPECT_LE((n - up).norm(), 16 * kEps) << lat / kDeg << " " << lon / kDeg;
+        EXPECT_LE((n - up).norm(), 16 * kEps) << lat / kRadPerDeg << " " << lon / kRadPerDeg;
       }
     }
   }
@@ -263,7 +265,8 @@ TEST(EarthGeodetic, SurfaceNormalIsTheGeodeticUpDirection) {
 TEST(EarthGeodetic, SurfacePointJetMatchesCartesianAndRadiiOfCurvature) {
   for (const Ellipsoid& ell : BothEllipsoids()) {
     const double e2 = ell.e2();
-    for (double lat0 : {-80 * kDeg, -30 * kDeg, 0.0, 45 * kDeg, 89 * kDeg}) {
+    for (double lat0 :
+         {-80 * kRadPerDeg, -30 * kRadPerDeg, 0.0, 45 * kRadPerDeg, 89 * kRadPerDeg}) {
       const double lon0 = 2.0;
       const double sl = std::sin(lat0), cl = std::cos(lat0), so = std::sin(lon0),
                    co = std::cos(lon0);
@@ -456,10 +459,10 @@ TEST(EarthRay, HitPointsLieOnTheEllipsoidAndOnTheRay) {
     for (double r : {6.9e6, 1.0e7, 4.2164e7}) {
       for (int i = 0; i < 12; ++i) {
         const Eigen::Vector3d o =
-            GeodeticToCartesian(ell, {(-75 + 13.0 * i) * kDeg, 0.5 * i, r - ell.a});
+            GeodeticToCartesian(ell, {(-75 + 13.0 * i) * kRadPerDeg, 0.5 * i, r - ell.a});
         for (int j = 0; j < 12; ++j) {
           const Eigen::Vector3d target =
-              GeodeticToCartesian(ell, {(-80 + 14.0 * j) * kDeg, 0.5 * i + 0.2 * (j - 6), 0});
+              GeodeticToCartesian(ell, {(-80 + 14.0 * j) * kRadPerDeg, 0.5 * i + 0.2 * (j - 6), 0});
           const Eigen::Vector3d dir = target - o;
           const RayHit hit = IntersectRay(ell, o, dir);
           if (hit.kind != RayHit::Kind::kHit) continue;

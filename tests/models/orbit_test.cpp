@@ -14,11 +14,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kMu = 3.986004418e14;
 
 /// Orbit normal of the perifocal frame: R_IP e_z for the given inclination and RAAN.
@@ -52,7 +53,8 @@ StateNoise Noise(const Orbit& o, double t) {
 
 TEST(OrbitCircular, RadiusSpeedOrthogonalityAndOrbitNormal) {
   const double R = 7.0e6, vc = std::sqrt(kMu / R);
-  for (double inc : {0.0, 51.6 * kDeg, 90 * kDeg, 98.2 * kDeg, 180 * kDeg}) {
+  for (double inc :
+       {0.0, 51.6 * kRadPerDeg, 90 * kRadPerDeg, 98.2 * kRadPerDeg, 180 * kRadPerDeg}) {
     for (double raan : {0.0, 1.0, -2.5}) {
       const Orbit o = Orbit::Circular(kMu, R, inc, raan, 0.4);
       const Eigen::Vector3d normal = OrbitNormal(inc, raan);
@@ -74,9 +76,9 @@ TEST(OrbitCircular, RadiusSpeedOrthogonalityAndOrbitNormal) {
 
 TEST(OrbitCircular, ReturnsToItsStartAfterOnePeriod) {
   const double R = 7.0e6;
-  const Orbit o = Orbit::Circular(kMu, R, 63 * kDeg, 0.8, 1.3);
+  const Orbit o = Orbit::Circular(kMu, R, 63 * kRadPerDeg, 0.8, 1.3);
   // period = 2 pi sqrt(R^3/mu): sqrt, division, product: 4 kEps relative.
-  EXPECT_NEAR(o.period(), 2 * M_PI * std::sqrt(R * R * R / kMu), 4 * kEps * o.period());
+  EXPECT_NEAR(o.period(), 2 * kPi * std::sqrt(R * R * R / kMu), 4 * kEps * o.period());
   EXPECT_NEAR(o.mean_motion(), std::sqrt(kMu / (R * R * R)), 4 * kEps * o.mean_motion());
   const OrbitState s0 = o.StateAt(0), s1 = o.StateAt(o.period());
   // n * (2 pi / n) = 2 pi to 2 roundings; the phases then differ by <= PhaseError(T), and the
@@ -88,8 +90,8 @@ TEST(OrbitCircular, ReturnsToItsStartAfterOnePeriod) {
 
 TEST(OrbitCircular, PolarOrbitAtArgumentOfLatitude90IsOverTheNorthPole) {
   const double R = 7.0e6;
-  for (double raan : {0.0, 1.2, -2.0, M_PI}) {
-    const Orbit o = Orbit::Circular(kMu, R, 90 * kDeg, raan, 90 * kDeg);
+  for (double raan : {0.0, 1.2, -2.0, kPi}) {
+    const Orbit o = Orbit::Circular(kMu, R, 90 * kRadPerDeg, raan, 90 * kRadPerDeg);
     const OrbitState s = o.StateAt(0);
     // Exactly (0, 0, R) up to cos(fl(pi/2)) = 6e-17 terms and ~8 roundings: 8 kEps R (fl(pi/2) is
     // off by only 6e-17 rad, well inside that).
@@ -99,13 +101,13 @@ TEST(OrbitCircular, PolarOrbitAtArgumentOfLatitude90IsOverTheNorthPole) {
     EXPECT_LE((v_dir + Eigen::Vector3d(std::cos(raan), std::sin(raan), 0)).norm(), 16 * kEps);
     // Half an orbit later, u = 270 deg, over the south pole. fl(3 pi/2) is off by ~ulp(4.7)/2,
     // which PhaseError bounds, and moves the satellite by R times that.
-    const Orbit south_orbit = Orbit::Circular(kMu, R, 90 * kDeg, raan, 270 * kDeg);
+    const Orbit south_orbit = Orbit::Circular(kMu, R, 90 * kRadPerDeg, raan, 270 * kRadPerDeg);
     const OrbitState south = south_orbit.StateAt(0);
     EXPECT_LE((south.p_IoS_I - Eigen::Vector3d(0, 0, -R)).norm(),
               (8 * kEps + PhaseError(south_orbit, 0)) * R);
   }
   // Argument of latitude 0 is the ascending node: in the equator plane at longitude raan, rising.
-  const Orbit o = Orbit::Circular(kMu, R, 40 * kDeg, 0.6, 0.0);
+  const Orbit o = Orbit::Circular(kMu, R, 40 * kRadPerDeg, 0.6, 0.0);
   const OrbitState s = o.StateAt(0);
   EXPECT_LE((s.p_IoS_I - R * Eigen::Vector3d(std::cos(0.6), std::sin(0.6), 0)).norm(),
             8 * kEps * R);
@@ -119,9 +121,9 @@ KeplerElements Elements(double e, double m0 = 0.3) {
   KeplerElements el;
   el.semi_major_axis = 2.66e7;
   el.eccentricity = e;
-  el.inclination = 63.4 * kDeg;
+  el.inclination = 63.4 * kRadPerDeg;
   el.raan = 1.0;
-  el.arg_perigee = 270 * kDeg;
+  el.arg_perigee = 270 * kRadPerDeg;
   el.mean_anomaly = m0;
   return el;
 }
@@ -156,7 +158,7 @@ TEST(OrbitKepler, PerigeeAtZeroMeanAnomalyApogeeAtPi) {
   for (double e : {0.1, 0.7, 0.95}) {
     const double a = 2.66e7;
     const Orbit peri = Orbit::Keplerian(kMu, Elements(e, 0.0));
-    const Orbit apo = Orbit::Keplerian(kMu, Elements(e, M_PI));
+    const Orbit apo = Orbit::Keplerian(kMu, Elements(e, kPi));
     EXPECT_EQ(peri.perigee_radius(), a * (1 - e));
     // M = 0: E = 0 exactly, r = a (1 - e) in the perifocal x direction; rotation and norm add ~6
     // roundings: 8 kEps a. M = fl(pi): E = pi to ~1 ulp, r = a (1 + e), the same.
@@ -205,7 +207,7 @@ TEST(OrbitKepler, StatesSatisfyKeplersEquation) {
       const double E = std::atan2(s.p_IoS_I.dot(s.v_IoS_I) / std::sqrt(kMu * a), 1 - r / a);
       const double M = E - e * std::sin(E);
       const double tol = PhaseError(o, t) + (1 + e) * 16 * kEps * (1 + a / r) / e;
-      EXPECT_NEAR(std::remainder(M - (el.mean_anomaly + o.mean_motion() * t), 2 * M_PI), 0.0, tol)
+      EXPECT_NEAR(std::remainder(M - (el.mean_anomaly + o.mean_motion() * t), 2 * kPi), 0.0, tol)
           << e << " " << t;
     }
   }
@@ -250,14 +252,14 @@ TEST(OrbitJet, HigherOrderCoefficientsOnACircleMatchClosedForm) {
   // advanced by k pi/2 and scaled by n^k. The recursion's coefficient k is a sum of <= k^2 products
   // of rounded terms, <= 36 for k = 6: 64 kEps relative to R n^k.
   const double R = 7.0e6, M0 = 0.9;
-  const Orbit o = Orbit::Circular(kMu, R, 51.6 * kDeg, 0.3, M0);
+  const Orbit o = Orbit::Circular(kMu, R, 51.6 * kRadPerDeg, 0.3, M0);
   const Eigen::Matrix3d R_IP = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
-                                Eigen::AngleAxisd(51.6 * kDeg, Eigen::Vector3d::UnitX()))
+                                Eigen::AngleAxisd(51.6 * kRadPerDeg, Eigen::Vector3d::UnitX()))
                                    .toRotationMatrix();
   const double t = 1500.0, n = o.mean_motion(), M = M0 + n * t;
   const VJet<6> j = o.PositionJet<6>(t);
   for (int k = 0; k <= 6; ++k) {
-    const double ph = M + k * M_PI / 2, nk = std::pow(n, k);
+    const double ph = M + k * kPi / 2, nk = std::pow(n, k);
     const Eigen::Vector3d want =
         R_IP * Eigen::Vector3d(R * nk * std::cos(ph), R * nk * std::sin(ph), 0);
     // The phase M itself carries PhaseError(t), which moves all derivatives by R n^k dM.
@@ -272,7 +274,7 @@ TEST(OrbitJet, PositionJetMatchesFiniteDifferencesOnACircle) {
   // bounded by |v| (nh)^2/6 and |a| (nh)^2/12; the rounding of the samples (Noise) adds
   // noise/h resp. 4 noise/h^2.
   const double R = 7.0e6;
-  const Orbit o = Orbit::Circular(kMu, R, 97.5 * kDeg, -1.0, 2.0);
+  const Orbit o = Orbit::Circular(kMu, R, 97.5 * kRadPerDeg, -1.0, 2.0);
   const double n = o.mean_motion(), h = 1.0, x2 = (n * h) * (n * h);
   for (double t : {0.0, 777.0, 3000.0}) {
     const VJet<3> j = o.PositionJet<3>(t);

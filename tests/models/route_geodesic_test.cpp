@@ -11,16 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/earth.hpp"
 #include "acsroute/models/route.hpp"
 
 namespace acsroute {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-LatLon Deg(double lat, double lon) { return {lat * kDeg, lon * kDeg}; }
+LatLon Deg(double lat, double lon) { return {lat * kRadPerDeg, lon * kRadPerDeg}; }
 
 Eigen::Vector3d Point(const Ellipsoid& ell, const LatLon& q) {
   return GeodeticToCartesian(ell, {q.lat, q.lon, 0.0});
@@ -46,7 +45,7 @@ struct Vincenty {
 };
 Vincenty VincentyInverse(const Ellipsoid& ell, LatLon p1, LatLon p2) {
   const double a = ell.a, f = ell.flattening, b = ell.b();
-  const double L = std::remainder(p2.lon - p1.lon, 2 * M_PI);
+  const double L = std::remainder(p2.lon - p1.lon, 2 * kPi);
   const double U1 = std::atan2((1 - f) * std::sin(p1.lat), std::cos(p1.lat));
   const double U2 = std::atan2((1 - f) * std::sin(p2.lat), std::cos(p2.lat));
   const double sU1 = std::sin(U1), cU1 = std::cos(U1), sU2 = std::sin(U2), cU2 = std::cos(U2);
@@ -90,7 +89,7 @@ double Quadrature(const std::function<double(double)>& f, double lo, double hi) 
   static const std::pair<std::array<double, n>, std::array<double, n>> rule = [] {
     std::array<double, n> x{}, w{};
     for (int i = 0; i < n; ++i) {
-      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1.0;
+      double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 1.0;
       for (int it = 0; it < 100; ++it) {  // Newton on the Legendre polynomial P_n
         double p0 = 1.0, p1 = z;
         for (int k = 2; k <= n; ++k) {
@@ -311,14 +310,14 @@ TEST(GeodesicRoute, MeridianAndEquatorAreGeodesics) {
   const Ellipsoid ell = Ellipsoid::Wgs84();
   {
     const GeodesicRoute r(ell, Deg(-10.0, 30.0), Deg(60.0, 30.0));
-    const Eigen::Vector3d east(-std::sin(30 * kDeg), std::cos(30 * kDeg), 0.0);
+    const Eigen::Vector3d east(-std::sin(30 * kRadPerDeg), std::cos(30 * kRadPerDeg), 0.0);
     for (int i = 0; i <= 50; ++i)
       EXPECT_LE(std::abs(r.Evaluate(r.p_end() * i / 50).value().dot(east)), kRouteTol) << i;
   }
   {
     // Up to lambda_12 = (1 - f) pi the equator is the shortest line, of length a * lambda_12.
     const GeodesicRoute r(ell, Deg(0.0, -20.0), Deg(0.0, 158.0));
-    EXPECT_NEAR(r.p_end(), ell.a * 178.0 * kDeg, kRouteTol);
+    EXPECT_NEAR(r.p_end(), ell.a * 178.0 * kRadPerDeg, kRouteTol);
     for (int i = 0; i <= 50; ++i)
       EXPECT_LE(std::abs(r.Evaluate(r.p_end() * i / 50).value().z()), kRouteTol) << i;
   }

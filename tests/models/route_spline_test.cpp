@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/earth.hpp"
 #include "acsroute/models/route.hpp"
 
@@ -31,12 +32,11 @@ struct SplineRouteTestAccess {
 namespace {
 
 using Access = SplineRouteTestAccess;
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 std::vector<LatLon> Deg(const std::vector<std::pair<double, double>>& ll) {
   std::vector<LatLon> w;
-  for (const auto& [lat, lon] : ll) w.push_back({lat * kDeg, lon * kDeg});
+  for (const auto& [lat, lon] : ll) w.push_back({lat * kRadPerDeg, lon * kRadPerDeg});
   return w;
 }
 
@@ -134,14 +134,14 @@ TEST(SplineRoute, ReproducesLinearDataWithArcOverChordSpeed) {
   // r the parallel's radius (rounding: a few eps).
   const Ellipsoid ell = Ellipsoid::Wgs84();
   std::vector<LatLon> w;
-  const double dlon = 2.0 * kDeg;
-  for (int i = 0; i <= 10; ++i) w.push_back({45.0 * kDeg, i * dlon});
+  const double dlon = 2.0 * kRadPerDeg;
+  for (int i = 0; i <= 10; ++i) w.push_back({45.0 * kRadPerDeg, i * dlon});
   const SplineRoute r(ell, w);
   const double speed = 0.5 * dlon / std::sin(0.5 * dlon);
   for (int i = 0; i <= 100; ++i) {
     const RouteJet j = r.Evaluate(r.p_end() * i / 100);
     EXPECT_NEAR(j.c[1].norm(), speed, 1e-12) << i;
-    EXPECT_NEAR(CartesianToGeodetic(ell, j.value()).lat, 45.0 * kDeg, 1e-12) << i;
+    EXPECT_NEAR(CartesianToGeodetic(ell, j.value()).lat, 45.0 * kRadPerDeg, 1e-12) << i;
   }
 }
 
@@ -227,7 +227,7 @@ TEST(SplineRoute, ThreeWaypointsGiveTheInterpolatingQuadratic) {
 
 TEST(SplineRoute, MeridianWaypointsStayOnTheMeridian) {
   const Ellipsoid ell = Ellipsoid::Wgs84();
-  const double lon = 30.0 * kDeg;
+  const double lon = 30.0 * kRadPerDeg;
   const SplineRoute r(ell, Deg({{-20.0, 30.0}, {-5.0, 30.0}, {3.0, 30.0}, {25.0, 30.0}}));
   // Constant longitude data give an identically constant longitude polynomial (zero right-hand
   // side, zero solution), so the route is the meridian ellipse: longitude and the east component
@@ -252,16 +252,16 @@ TEST(SplineRoute, CrossesTheAntimeridianContinuously) {
   // 1 km apart in space; the longitude passes through 180 deg eastwards.
   const int n = static_cast<int>(r.p_end() / 1e3);
   Eigen::Vector3d prev = r.Evaluate(0.0).value();
-  double prev_lon = 179.0 * kDeg;
+  double prev_lon = 179.0 * kRadPerDeg;
   for (int i = 1; i <= n; ++i) {
     const double p = r.p_end() * i / n;
     const RouteJet j = r.Evaluate(p);
     EXPECT_NEAR(j.c[1].norm(), 1.0, 0.01) << p;
     EXPECT_NEAR((j.value() - prev).norm(), r.p_end() / n, 0.01 * r.p_end() / n) << p;
     double lon = std::atan2(j.value().y(), j.value().x());
-    if (lon < 0) lon += 2 * M_PI;  // continuous across 180 deg
+    if (lon < 0) lon += 2 * kPi;  // continuous across 180 deg
     EXPECT_GT(lon, prev_lon) << p;
-    EXPECT_LE(lon, (360.0 - 178.0) * kDeg + 1e-12);
+    EXPECT_LE(lon, (360.0 - 178.0) * kRadPerDeg + 1e-12);
     prev = j.value();
     prev_lon = lon;
   }
@@ -276,8 +276,8 @@ TEST(SplineRoute, ThousandWaypointsInterpolateEveryPoint) {
   std::vector<LatLon> w;
   for (int i = 0; i < 1000; ++i) {
     const double s = i * 1e-3;
-    w.push_back({(40.0 + 20.0 * std::sin(7 * s) + 0.05 * std::sin(97.0 * i)) * kDeg,
-                 (-170.0 + 300.0 * s + 0.05 * std::cos(61.0 * i)) * kDeg});
+    w.push_back({(40.0 + 20.0 * std::sin(7 * s) + 0.05 * std::sin(97.0 * i)) * kRadPerDeg,
+                 (-170.0 + 300.0 * s + 0.05 * std::cos(61.0 * i)) * kRadPerDeg});
   }
   const Ellipsoid ell = Ellipsoid::Wgs84();
   const SplineRoute r(ell, w);
@@ -309,10 +309,10 @@ TEST(SplineRoute, RejectsBadWaypoints) {
   // The same point written with longitudes 360 deg apart also coincides.
   EXPECT_EQ(ThrowMessage(ell, Deg({{10.0, 20.0}, {11.0, 21.0}, {11.0, 21.0 - 360.0}})),
             "spline route: waypoints 1 and 2 coincide (chord < 1 mm)");
-  EXPECT_EQ(ThrowMessage(ell, {{0.1, 0.2}, {M_PI / 2, 0.0}, {0.3, 0.4}}),
+  EXPECT_EQ(ThrowMessage(ell, {{0.1, 0.2}, {kPi / 2, 0.0}, {0.3, 0.4}}),
             "spline route: waypoint 1: latitude 90 deg is within 1e-6 rad of a pole "
             "(longitude undefined there)");
-  EXPECT_EQ(ThrowMessage(ell, {{0.1, 0.2}, {0.2, 0.3}, {-M_PI / 2 + 0.5e-6, 0.4}}),
+  EXPECT_EQ(ThrowMessage(ell, {{0.1, 0.2}, {0.2, 0.3}, {-kPi / 2 + 0.5e-6, 0.4}}),
             "spline route: waypoint 2: latitude -89.9999714 deg is within 1e-6 rad of a pole "
             "(longitude undefined there)");
   EXPECT_EQ(ThrowMessage(ell, {{0.1, 0.2}, {2.0, 0.3}, {0.3, 0.4}}),
@@ -322,7 +322,7 @@ TEST(SplineRoute, RejectsBadWaypoints) {
   EXPECT_EQ(ThrowMessage(ell, {{0.1, 0.2}, {0.2, 0.3}, {0.3, INFINITY}}),
             "spline route: waypoint 2 is not finite (lat = 0.3, lon = inf)");
   // Just outside the pole margin is accepted.
-  EXPECT_NO_THROW(SplineRoute(ell, {{0.1, 0.2}, {M_PI / 2 - 2e-6, 0.3}, {0.3, 0.4}}));
+  EXPECT_NO_THROW(SplineRoute(ell, {{0.1, 0.2}, {kPi / 2 - 2e-6, 0.3}, {0.3, 0.4}}));
 }
 
 }  // namespace

@@ -5,15 +5,15 @@
 
 #include <cmath>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
 PaperRoute MakePaper(double l) {
   return PaperRoute(Ellipsoid::Krasovsky1940(), 0.05, 100, l,
-                    PaperRoute::ParameterAtLatitude(100, 70 * kDeg),
-                    PaperRoute::ParameterAtLatitude(100, 20 * kDeg));
+                    PaperRoute::ParameterAtLatitude(100, 70 * kRadPerDeg),
+                    PaperRoute::ParameterAtLatitude(100, 20 * kRadPerDeg));
 }
 
 TEST(PaperRoute, FollowsEquation13InGeocentricLatitudeAndLongitude) {
@@ -24,7 +24,7 @@ TEST(PaperRoute, FollowsEquation13InGeocentricLatitudeAndLongitude) {
     const double phi = std::atan2(x.z(), std::hypot(x.x(), x.y()));
     const double lambda = std::atan2(x.y(), x.x());
     // Angles recovered by atan2 from ~6e6 m coordinates: rounding ~1e-16 rad.
-    EXPECT_NEAR(phi, M_PI / 2 - 100 * p, 1e-14);
+    EXPECT_NEAR(phi, kPi / 2 - 100 * p, 1e-14);
     EXPECT_NEAR(lambda, 0.05 * std::sin(1000 * p) / std::sin(100 * p), 1e-14);
     // On the ellipsoid: the paper's h(phi) is the ellipsoid radius at geocentric latitude phi.
     const double F =
@@ -60,7 +60,7 @@ TEST(PaperRoute, RejectsParametersOutsideTheDomain) {
   const Ellipsoid ell = Ellipsoid::Krasovsky1940();
   EXPECT_THROW(PaperRoute(ell, 0.05, 100, 1000, 0.0, 0.01), std::invalid_argument);
   EXPECT_THROW(PaperRoute(ell, 0.05, 100, 1000, 0.01, 0.005), std::invalid_argument);
-  EXPECT_THROW(PaperRoute(ell, 0.05, 100, 1000, 0.01, M_PI / 100), std::invalid_argument);
+  EXPECT_THROW(PaperRoute(ell, 0.05, 100, 1000, 0.01, kPi / 100), std::invalid_argument);
   EXPECT_THROW(PaperRoute(ell, 0.05, -1, 1000, 0.01, 0.02), std::invalid_argument);
   try {
     PaperRoute(ell, 0.05, 100, 1000, 0.02, 0.01);
@@ -76,9 +76,10 @@ TEST(Route, LengthOfAMeridianArcMatchesTheClosedForm) {
   // alpha = 0: the route is the meridian lambda = 0. On a sphere (flattening 0) its length
   // between latitudes is R * (phi0 - phi1); adaptive Simpson to 1 mm.
   const Ellipsoid sphere{6371e3, 0.0};
-  const PaperRoute route(sphere, 0.0, 100, 1000, PaperRoute::ParameterAtLatitude(100, 60 * kDeg),
-                         PaperRoute::ParameterAtLatitude(100, 10 * kDeg));
-  EXPECT_NEAR(route.Length(route.p_begin(), route.p_end()), 6371e3 * 50 * kDeg, 1e-2);
+  const PaperRoute route(sphere, 0.0, 100, 1000,
+                         PaperRoute::ParameterAtLatitude(100, 60 * kRadPerDeg),
+                         PaperRoute::ParameterAtLatitude(100, 10 * kRadPerDeg));
+  EXPECT_NEAR(route.Length(route.p_begin(), route.p_end()), 6371e3 * 50 * kRadPerDeg, 1e-2);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <filesystem>
 
 #include "acsroute/analysis/bounds.hpp"
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/earth.hpp"
 #include "html_check.hpp"
 
@@ -21,7 +22,7 @@ namespace acsroute {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kArcsec = 180.0 * 3600.0 / M_PI;
+constexpr double kArcsec = 180.0 * 3600.0 / kPi;
 
 const std::string kSrc = ACSROUTE_SOURCE_DIR;
 
@@ -183,8 +184,8 @@ TEST(FeasibilityReport, SimulatedGroundTrackStaysOnTheRouteWithinTheDisplacement
   // The route is the reference target in geodetic coordinates.
   const Geodetic g0 =
       CartesianToGeodetic(b.sc.mission.earth.ellipsoid, b.r.reference.samples[0].p_EoT_E);
-  EXPECT_DOUBLE_EQ(route.y[0], g0.lat * 180 / M_PI);
-  EXPECT_DOUBLE_EQ(route.x[0], g0.lon * 180 / M_PI);
+  EXPECT_DOUBLE_EQ(route.y[0], g0.lat * 180 / kPi);
+  EXPECT_DOUBLE_EQ(route.x[0], g0.lon * 180 / kPi);
   // Rows and reference samples share the 0.1 s grid here (output_interval = sample_interval),
   // so row k sits next to sample k: the two points are max_displacement (a few metres) apart,
   // i.e. below 1e-3 deg (111 m) in latitude, and in longitude scaled by cos(lat).
@@ -192,9 +193,9 @@ TEST(FeasibilityReport, SimulatedGroundTrackStaysOnTheRouteWithinTheDisplacement
   double worst_m = 0;
   for (std::size_t k = 0; k < track.x.size(); ++k) {
     ASSERT_TRUE(std::isfinite(track.y[k])) << "p_EoT_actual_E not filled at row " << k;
-    const double dlat_m = (track.y[k] - route.y[k]) * M_PI / 180 * 6.37e6;
+    const double dlat_m = (track.y[k] - route.y[k]) * kPi / 180 * 6.37e6;
     const double dlon_m =
-        (track.x[k] - route.x[k]) * M_PI / 180 * 6.37e6 * std::cos(route.y[k] * M_PI / 180);
+        (track.x[k] - route.x[k]) * kPi / 180 * 6.37e6 * std::cos(route.y[k] * kPi / 180);
     worst_m = std::max(worst_m, std::hypot(dlat_m, dlon_m));
   }
   // Spherical metres per degree are within 0.5% of the ellipsoid's at 60 deg: 2% slack.

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "acsroute/math/angles.hpp"
 #include "html_check.hpp"
 
 namespace acsroute {
@@ -278,7 +279,7 @@ TEST(ReportSvg, MapModeScalesLongitudeByCosLatitude) {
   const double dy = lines[0][1].second - lines[0][2].second;
   // Screen ratio of 4 deg of longitude to 2 deg of latitude = 2 cos(61 deg) (mean latitude of
   // the padded range); coordinates are written to 0.1 px over ~100-600 px, so 1% covers it.
-  EXPECT_NEAR(dx / dy, 2 * std::cos(61.0 * M_PI / 180), 0.01 * 2 * std::cos(61.0 * M_PI / 180));
+  EXPECT_NEAR(dx / dy, 2 * std::cos(61.0 * kPi / 180), 0.01 * 2 * std::cos(61.0 * kPi / 180));
 }
 
 TEST(ReportSvg, LogAxisSkipsNonPositiveValuesAndTicksDecades) {

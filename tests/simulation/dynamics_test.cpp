@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/math/integrators.hpp"
 #include "acsroute/models/disturbances.hpp"
 #include "acsroute/models/orbit.hpp"
@@ -283,7 +284,7 @@ TEST(DynamicsGravityGradient, PitchLibrationFrequency) {
   // 1e-9 s. So the measured frequency carries only the pendulum's -2.5e-7: the tolerance 1e-6 on
   // the small-angle closed form is 4x that shift, and the shift itself is pinned to 2e-8 (10 %).
   const double h = 2.0;
-  const int steps = static_cast<int>(4 * 2 * M_PI / omega / h);
+  const int steps = static_cast<int>(4 * 2 * kPi / omega / h);
   auto pitch = [&](double t, const PlantState& y) {
     const Eigen::Matrix3d R_OB = R_IO(t).transpose() * y.q_IB.toRotationMatrix();
     return std::atan2(R_OB(0, 2), R_OB(0, 0));
@@ -300,7 +301,7 @@ TEST(DynamicsGravityGradient, PitchLibrationFrequency) {
   }
   ASSERT_EQ(crossings.size(), 8u);
   const double omega_measured =
-      M_PI * double(crossings.size() - 1) / (crossings.back() - crossings.front());
+      kPi * double(crossings.size() - 1) / (crossings.back() - crossings.front());
   EXPECT_NEAR(omega_measured / omega - 1.0, 0.0, 1e-6);
   EXPECT_NEAR(omega_measured / omega - 1.0, -theta0 * theta0 / 4, 2e-8);
   // The first zero is a quarter period in, lengthened by the same factor (1 + theta0^2 / 4):
@@ -308,7 +309,7 @@ TEST(DynamicsGravityGradient, PitchLibrationFrequency) {
   // stays in the orbit plane: roll and yaw rates come only from rounding in the initial attitude
   // and the steps (~1e-16 n = 1e-19 rad/s, stable here, so not amplified); 1e-15 rad/s is
   // 1e-12 n.
-  EXPECT_NEAR(crossings.front(), M_PI / (2 * omega) * (1 + theta0 * theta0 / 4), 1e-5);
+  EXPECT_NEAR(crossings.front(), kPi / (2 * omega) * (1 + theta0 * theta0 / 4), 1e-5);
   EXPECT_LT(out_of_plane, 1e-15);
 }
 

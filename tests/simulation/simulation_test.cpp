@@ -9,11 +9,10 @@
 
 #include "acsroute/analysis/feasibility.hpp"
 #include "acsroute/io/scenario.hpp"
+#include "acsroute/math/angles.hpp"
 
 namespace acsroute {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 /// The paper scenario with ideal wheels (no deadband, ample torque and momentum) and the
 /// environment switched off: the relative motion then obeys eq. (8) exactly.

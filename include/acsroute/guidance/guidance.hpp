@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/earth.hpp"
 #include "acsroute/models/mission.hpp"
 #include "acsroute/models/orbit.hpp"
@@ -74,7 +75,7 @@ struct ReferenceOptions {
   double duration = NAN;         ///< [s] imaging span; NaN: until the route's p_end
   double sample_interval = 0.1;  ///< [s] output spacing (10 Hz)
   double step = 0.1;             ///< [s] RK4 step for the p-equation (<= sample_interval)
-  double max_off_nadir = 45.0 * M_PI / 180.0;  ///< [rad]
+  double max_off_nadir = 45.0 * kPi / 180.0;   ///< [rad]
   double min_sin_zeta = std::sqrt(3.0) / 2.0;  ///< [-] the paper's example bound (sec. 3.5)
   /// Throws std::invalid_argument naming the field if an option is out of range.
   void Validate() const;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/controller.hpp"
 #include "acsroute/models/disturbances.hpp"
 #include "acsroute/models/earth.hpp"
@@ -20,7 +21,7 @@ namespace acsroute {
 
 /// Geometry limits of the imaging (section "limits").
 struct Limits {
-  double max_off_nadir = 45.0 * M_PI / 180.0;  ///< [rad] "max_off_nadir_deg"
+  double max_off_nadir = 45.0 * kPi / 180.0;   ///< [rad] "max_off_nadir_deg"
   double min_sin_zeta = std::sqrt(3.0) / 2.0;  ///< [-] "min_sin_zeta"
 };
 

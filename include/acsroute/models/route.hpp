@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "acsroute/math/angles.hpp"
 #include "acsroute/math/jet.hpp"
 #include "acsroute/models/earth.hpp"
 
@@ -49,7 +50,7 @@ class PaperRoute final : public Route {
   /// otherwise or if k <= 0.
   PaperRoute(const Ellipsoid& ell, double alpha, double k, double l, double p_begin, double p_end);
   /// Route parameter at which the geocentric latitude equals phi [rad]: p = (pi/2 - phi) / k.
-  static double ParameterAtLatitude(double k, double phi) { return (M_PI / 2 - phi) / k; }
+  static double ParameterAtLatitude(double k, double phi) { return (kPi / 2 - phi) / k; }
 
   RouteJet Evaluate(double p) const override;
   double p_begin() const override { return p_begin_; }
