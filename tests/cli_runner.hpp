@@ -1,15 +1,13 @@
 #pragma once
 // Runs the acsroute executable (ACSROUTE_CLI_PATH) for the end-to-end tests: exit code, stdout
 // and stderr. Shared by cli_test, tune_command_test, run_command_test and batch_test.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <atomic>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
+
+#include "test_util.hpp"
 
 namespace acsroute::testing {
 
@@ -27,16 +25,11 @@ inline RunResult RunCli(const std::string& args) {
       std::filesystem::temp_directory_path() /
       ("acsroute_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   const std::string cmd = std::string(ACSROUTE_CLI_PATH) + " " + args + " 2>" + err_file.string();
+  const test_util::CommandResult c = test_util::RunShell(cmd);
   RunResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  r.code = c.code;
+  r.out = c.out;
+  r.err = test_util::ReadText(err_file);
   std::filesystem::remove(err_file);
   return r;
 }

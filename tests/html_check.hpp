@@ -2,11 +2,9 @@
 // Test helpers shared by report_test.cpp and feasibility_report_test.cpp: a strict checker of the
 // generated HTML, xmllint (libxml2-utils) as an independent XML parser when installed, and a
 // headless-Chromium render to PNG.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +15,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "test_util.hpp"
 
 // A test that needs an external tool (chromium, xmllint) skips without it on a developer's
 // machine, but fails when ACSROUTE_REQUIRE_TOOLS is set (scripts/test.sh sets it): there the
@@ -30,13 +30,6 @@
   } while (false)
 
 namespace acsroute::test_util {
-
-inline std::string ReadText(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Result of the strict parse: the first error ("" when well-formed) and every id attribute.
 struct HtmlCheck {
@@ -240,23 +233,8 @@ inline std::string LongestDigitRun(const std::string& text) {
   return best;
 }
 
-struct CommandResult {
-  int code = -1;
-  std::string out;
-};
-
 // Runs a shell command, capturing stdout and stderr together.
-inline CommandResult RunCommand(const std::string& cmd) {
-  CommandResult r;
-  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+inline CommandResult RunCommand(const std::string& cmd) { return RunShell(cmd + " 2>&1"); }
 
 inline bool HaveCommand(const std::string& name) {
   return RunCommand("command -v " + name + " >/dev/null").code == 0;

@@ -1,8 +1,8 @@
 #include <fmt/format.h>
 
 #include "acsroute/batch/gain_table.hpp"
+#include "acsroute/io/atomic_file.hpp"
 #include "acsroute/io/progress.hpp"
-#include "acsroute/report/report.hpp"
 #include "commands.hpp"
 
 namespace acsroute::cli {

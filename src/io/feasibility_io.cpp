@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "acsroute/io/json_number.hpp"
+#include "acsroute/io/reference_io.hpp"
 
 namespace acsroute {
 namespace {
@@ -47,20 +48,8 @@ nlohmann::json FeasibilityJson(const Scenario& sc, const FeasibilityResult& r) {
   j["max_wheel_momentum_Nms"] = JsonVector(r.max_wheel_momentum);
   j["max_disturbance_torque_Nm"] = JsonVector(r.max_disturbance_B);
   j["deadband_fraction"] = JsonVector(r.deadband_fraction);
-  if (r.geometry_failure)
-    j["geometry_failure"] = {{"kind", GeometryFailureName(r.geometry_failure->kind)},
-                             {"t_s", JsonNumber(r.geometry_failure->t)},
-                             {"p", JsonNumber(r.geometry_failure->p)},
-                             {"message", r.geometry_failure->message}};
-  else
-    j["geometry_failure"] = nullptr;
-  j["reference"] = {
-      {"duration_s", JsonNumber(r.reference.duration)},
-      {"samples", r.reference.samples},
-      {"max_reference_rate_rad_s", JsonNumber(r.reference.max_reference_rate)},
-      {"max_reference_acceleration_rad_s2", JsonNumber(r.reference.max_reference_acceleration)},
-      {"max_off_nadir_deg", JsonNumber(r.reference.max_off_nadir * kDeg)},
-      {"min_sin_zeta", JsonNumber(r.reference.min_sin_zeta)}};
+  j["geometry_failure"] = r.geometry_failure ? GeometryFailureJson(*r.geometry_failure) : nullptr;
+  j["reference"] = ReferenceMaximaJson(r.reference);
   return j;
 }
 

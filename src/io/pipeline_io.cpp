@@ -7,6 +7,7 @@
 
 #include "acsroute/io/feasibility_io.hpp"
 #include "acsroute/io/json_number.hpp"
+#include "acsroute/io/simulation_io.hpp"
 
 namespace acsroute {
 namespace {
@@ -105,17 +106,14 @@ json PipelineResultJson(const Scenario& sc, const PipelineResult& r, bool timing
   j["predicted"] = r.predicted ? PredictionJson(*r.predicted) : json(nullptr);
   if (r.simulation) {
     const SimulationSummary& s = *r.simulation;
-    j["simulated"] = {{"max_displacement_m", Num(s.max_displacement)},
-                      {"max_image_velocity_error_along_m_s", Num(s.max_dV_along)},
-                      {"max_image_velocity_error_cross_m_s", Num(s.max_dV_cross)},
-                      {"max_attitude_error_rad", Num(s.max_attitude_error_angle)},
-                      {"max_rate_error_rad_s", Num(s.max_rate_error_norm)},
-                      {"attitude_error_by_axis_rad", Vec(s.max_attitude_error_B)},
-                      {"rate_error_by_axis_rad_s", Vec(s.max_rate_error_B)},
-                      {"saturated_fraction", Num(s.saturated_fraction)},
-                      {"deadband_fraction", Num(s.deadband_fraction)},
-                      {"momentum_saturated_fraction", Num(s.momentum_saturated_fraction)},
-                      {"failure", s.failure ? json(*s.failure) : json(nullptr)}};
+    // The attitude and rate errors here are the body-axis ones of the bounds (sec. 3.3), not the
+    // Euler angles of `simulate --json`.
+    json sim = SimulationMaximaJson(s);
+    sim["max_attitude_error_rad"] = Num(s.max_attitude_error_angle);
+    sim["max_rate_error_rad_s"] = Num(s.max_rate_error_norm);
+    sim["attitude_error_by_axis_rad"] = Vec(s.max_attitude_error_B);
+    sim["rate_error_by_axis_rad_s"] = Vec(s.max_rate_error_B);
+    j["simulated"] = std::move(sim);
   } else {
     j["simulated"] = nullptr;
   }

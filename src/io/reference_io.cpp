@@ -1,19 +1,20 @@
 #include "acsroute/io/reference_io.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <system_error>
+#include <string>
+#include <vector>
 
-#include "acsroute/io/input_error.hpp"
+#include "acsroute/io/atomic_file.hpp"
+#include "acsroute/io/csv.hpp"
+#include "acsroute/io/json_number.hpp"
 
 namespace acsroute {
 namespace {
+using detail::JsonNumber;
 constexpr double kDeg = 180.0 / M_PI;
-}
+}  // namespace
 
 std::array<double, 4> QuaternionWxyz(const Eigen::Matrix3d& R_XY) {
   Eigen::Quaterniond q(R_XY);
@@ -22,34 +23,40 @@ std::array<double, 4> QuaternionWxyz(const Eigen::Matrix3d& R_XY) {
   return {q.w(), q.x(), q.y(), q.z()};
 }
 
+nlohmann::json ReferenceMaximaJson(const ReferenceSummary& s) {
+  return {{"duration_s", JsonNumber(s.duration)},
+          {"samples", s.samples},
+          {"max_reference_rate_rad_s", JsonNumber(s.max_reference_rate)},
+          {"max_reference_acceleration_rad_s2", JsonNumber(s.max_reference_acceleration)},
+          {"max_off_nadir_deg", JsonNumber(s.max_off_nadir * kDeg)},
+          {"min_sin_zeta", JsonNumber(s.min_sin_zeta)}};
+}
+
+nlohmann::json GeometryFailureJson(const GeometryFailure& f) {
+  return {{"kind", GeometryFailureName(f.kind)},
+          {"t_s", JsonNumber(f.t)},
+          {"p", JsonNumber(f.p)},
+          {"message", f.message}};
+}
+
 nlohmann::json ReferenceSummaryJson(const Scenario& sc, const ReferenceTrajectory& traj) {
   const ReferenceSummary s = Summarize(traj);
-  nlohmann::json j;
+  nlohmann::json j = ReferenceMaximaJson(s);
   j["scenario"] = sc.name;
   j["route"] = sc.mission.route->Describe();
-  j["duration_s"] = s.duration;
-  j["route_length_m"] = s.route_length;
-  j["max_off_nadir_deg"] = s.max_off_nadir * kDeg;
-  j["min_sin_zeta"] = s.min_sin_zeta;
-  j["max_reference_rate_rad_s"] = s.max_reference_rate;
-  j["max_reference_acceleration_rad_s2"] = s.max_reference_acceleration;
-  j["max_image_velocity_residual_m_s"] = s.max_image_velocity_residual;
+  j["route_length_m"] = JsonNumber(s.route_length);
+  j["max_image_velocity_residual_m_s"] = JsonNumber(s.max_image_velocity_residual);
   j["image_velocity_residual_relative"] =
-      s.max_image_velocity_residual / sc.mission.spacecraft.camera.image_velocity;
-  j["min_range_m"] = s.min_range;
-  j["max_range_m"] = s.max_range;
-  j["samples"] = s.samples;
+      JsonNumber(s.max_image_velocity_residual / sc.mission.spacecraft.camera.image_velocity);
+  j["min_range_m"] = JsonNumber(s.min_range);
+  j["max_range_m"] = JsonNumber(s.max_range);
   j["geometry_ok"] = !traj.failure.has_value();
+  j["geometry_failure"] = nullptr;
   if (traj.failure) {
-    const GeometryFailure& f = *traj.failure;
-    j["geometry_failure"] = {{"kind", GeometryFailureName(f.kind)},
-                             {"t_s", f.t},
-                             {"p", f.p},
-                             {"value", f.value},
-                             {"limit", f.limit},
-                             {"message", f.message}};
-  } else {
-    j["geometry_failure"] = nullptr;
+    // The reference's own output also gives the offending value and its limit.
+    j["geometry_failure"] = GeometryFailureJson(*traj.failure);
+    j["geometry_failure"]["value"] = JsonNumber(traj.failure->value);
+    j["geometry_failure"]["limit"] = JsonNumber(traj.failure->limit);
   }
   return j;
 }
@@ -81,42 +88,28 @@ std::string ReferenceSummaryText(const Scenario& sc, const ReferenceTrajectory& 
 
 void WriteReferenceCsv(const std::filesystem::path& path, const Scenario& sc,
                        const ReferenceTrajectory& traj) {
-  const std::filesystem::path tmp = path.string() + ".partial";
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (!f) throw InputError::Detail(path.string(), "", "cannot open file for writing");
-    fmt::print(f,
-               "t_s,p,lat_deg,lon_deg,q_IR_w,q_IR_x,q_IR_y,q_IR_z,w_IR_R_x_rad_s,w_IR_R_y_rad_s,"
-               "w_IR_R_z_rad_s,wdot_IR_R_x_rad_s2,wdot_IR_R_y_rad_s2,wdot_IR_R_z_rad_s2,range_m,"
-               "off_nadir_deg,sin_zeta\n");
-    std::array<double, 4> prev{1, 0, 0, 0};
-    for (const ReferenceSample& s : traj.samples) {
-      const Geodetic g = CartesianToGeodetic(sc.mission.earth.ellipsoid, s.p_EoT_E);
-      std::array<double, 4> q = QuaternionWxyz(s.R_IR);
-      // Keep the series continuous for plotting (q and -q are the same attitude).
-      if (q[0] * prev[0] + q[1] * prev[1] + q[2] * prev[2] + q[3] * prev[3] < 0)
-        for (double& c : q) c = -c;
-      prev = q;
-      fmt::print(
-          f,
-          "{:.3f},{:.12g},{:.9f},{:.9f},{:.12g},{:.12g},{:.12g},{:.12g},{:.9e},{:.9e},{:.9e},"
-          "{:.9e},{:.9e},{:.9e},{:.3f},{:.6f},{:.9f}\n",
-          s.t, s.p, g.lat * kDeg, g.lon * kDeg, q[0], q[1], q[2], q[3], s.w_IR_R.x(), s.w_IR_R.y(),
-          s.w_IR_R.z(), s.wdot_IR_R.x(), s.wdot_IR_R.y(), s.wdot_IR_R.z(), s.range,
-          s.off_nadir * kDeg, s.sin_zeta);
-    }
-    const bool bad = std::ferror(f) != 0;
-    if (std::fclose(f) != 0 || bad) {
-      std::remove(tmp.c_str());
-      throw InputError::Detail(path.string(), "", "write failed");
-    }
+  AtomicFile file(path);
+  file.Write(
+      CsvRow({"t_s", "p", "lat_deg", "lon_deg", "q_IR_w", "q_IR_x", "q_IR_y", "q_IR_z",
+              "w_IR_R_x_rad_s", "w_IR_R_y_rad_s", "w_IR_R_z_rad_s", "wdot_IR_R_x_rad_s2",
+              "wdot_IR_R_y_rad_s2", "wdot_IR_R_z_rad_s2", "range_m", "off_nadir_deg", "sin_zeta"}));
+  std::array<double, 4> prev{1, 0, 0, 0};
+  for (const ReferenceSample& s : traj.samples) {
+    const Geodetic g = CartesianToGeodetic(sc.mission.earth.ellipsoid, s.p_EoT_E);
+    std::array<double, 4> q = QuaternionWxyz(s.R_IR);
+    // Keep the series continuous for plotting (q and -q are the same attitude).
+    if (q[0] * prev[0] + q[1] * prev[1] + q[2] * prev[2] + q[3] * prev[3] < 0)
+      for (double& c : q) c = -c;
+    prev = q;
+    std::vector<std::string> fields;
+    for (const double v : {s.t, s.p, g.lat * kDeg, g.lon * kDeg, q[0], q[1], q[2], q[3]})
+      fields.push_back(CsvNumber(v));
+    for (const Eigen::Vector3d* v : {&s.w_IR_R, &s.wdot_IR_R})
+      for (int i = 0; i < 3; ++i) fields.push_back(CsvNumber((*v)[i]));
+    for (const double v : {s.range, s.off_nadir * kDeg, s.sin_zeta}) fields.push_back(CsvNumber(v));
+    file.Write(CsvRow(fields));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError::Detail(path.string(), "", "cannot move the finished file into place");
-  }
+  file.Commit();
 }
 
 }  // namespace acsroute

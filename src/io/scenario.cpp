@@ -903,7 +903,7 @@ json ParseJsonText(const std::string& text, const std::string& file) {
   }
 }
 
-json ReadJsonFile(const std::filesystem::path& path) {
+std::string ReadTextFile(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
@@ -913,7 +913,11 @@ json ReadJsonFile(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError::Detail(file, "", "cannot read file");
-  return ParseJsonText(text.str(), file);
+  return text.str();
+}
+
+json ReadJsonFile(const std::filesystem::path& path) {
+  return ParseJsonText(ReadTextFile(path), path.string());
 }
 
 Scenario ParseScenario(const json& doc, const std::string& file,

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <system_error>
+#include <vector>
 
-#include "acsroute/io/input_error.hpp"
+#include "acsroute/io/csv.hpp"
 #include "acsroute/io/json_number.hpp"
 
 namespace acsroute {
@@ -14,29 +14,29 @@ using detail::JsonNumber;
 using detail::JsonVector;
 }  // namespace
 
+nlohmann::json SimulationMaximaJson(const SimulationSummary& s) {
+  return {{"max_displacement_m", JsonNumber(s.max_displacement)},
+          {"max_image_velocity_error_along_m_s", JsonNumber(s.max_dV_along)},
+          {"max_image_velocity_error_cross_m_s", JsonNumber(s.max_dV_cross)},
+          {"saturated_fraction", JsonNumber(s.saturated_fraction)},
+          {"deadband_fraction", JsonNumber(s.deadband_fraction)},
+          {"momentum_saturated_fraction", JsonNumber(s.momentum_saturated_fraction)},
+          {"failure", s.failure ? nlohmann::json(*s.failure) : nlohmann::json()}};
+}
+
 nlohmann::json SimulationSummaryJson(const Scenario& sc, const ControllerOptions& ctl,
                                      const SimulationSummary& s) {
-  nlohmann::json j;
+  nlohmann::json j = SimulationMaximaJson(s);
   j["scenario"] = sc.name;
   j["k_a_Nm"] = JsonNumber(ctl.k_a);
   j["k_omega_Nms"] = JsonNumber(ctl.k_omega);
   j["max_attitude_error_rad"] = JsonVector(s.max_attitude_error);
   j["max_rate_error_rad_s"] = JsonVector(s.max_rate_error);
-  j["max_displacement_m"] = JsonNumber(s.max_displacement);
-  j["max_image_velocity_error_along_m_s"] = JsonNumber(s.max_dV_along);
-  j["max_image_velocity_error_cross_m_s"] = JsonNumber(s.max_dV_cross);
-  j["saturated_fraction"] = JsonNumber(s.saturated_fraction);
-  j["deadband_fraction"] = JsonNumber(s.deadband_fraction);
-  j["momentum_saturated_fraction"] = JsonNumber(s.momentum_saturated_fraction);
-  nlohmann::json h = nlohmann::json::array();
-  for (int i = 0; i < s.max_wheel_momentum.size(); ++i)
-    h.push_back(JsonNumber(s.max_wheel_momentum[i]));
-  j["max_wheel_momentum_Nms"] = h;
+  j["max_wheel_momentum_Nms"] = JsonVector(s.max_wheel_momentum);
   j["max_lost_torque_Nm"] = JsonNumber(s.max_lost_torque);
   j["steps"] = s.steps;
   j["rejected_steps"] = s.rejected_steps;
   j["duration_s"] = JsonNumber(s.duration);
-  j["failure"] = s.failure ? nlohmann::json(*s.failure) : nlohmann::json();
   return j;
 }
 
@@ -63,53 +63,37 @@ std::string SimulationSummaryText(const Scenario& sc, const ControllerOptions& c
 }
 
 SimulationCsvWriter::SimulationCsvWriter(const std::filesystem::path& path, int n_wheels)
-    : path_(path), tmp_(path.string() + ".partial") {
-  f_ = std::fopen(tmp_.c_str(), "w");
-  if (!f_) throw InputError::Detail(path.string(), "", "cannot open file for writing");
-  std::string header =
-      "t_s,alpha1_rad,alpha2_rad,alpha3_rad,w_rel_x_rad_s,w_rel_y_rad_s,w_rel_z_rad_s,"
-      "displacement_m,dV_along_m_s,dV_cross_m_s,M_cmd_x_Nm,M_cmd_y_Nm,M_cmd_z_Nm,"
-      "M_applied_x_Nm,M_applied_y_Nm,M_applied_z_Nm";
-  for (int i = 0; i < n_wheels; ++i) header += fmt::format(",h_{}_Nms", i + 1);
-  header += ",torque_saturated,in_deadband,momentum_saturated,lyapunov_J\n";
-  std::fputs(header.c_str(), f_);
-}
-
-SimulationCsvWriter::~SimulationCsvWriter() {
-  if (f_) {
-    std::fclose(f_);
-    std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
-  }
+    : file_(path) {
+  std::vector<std::string> header = {
+      "t_s",           "alpha1_rad",     "alpha2_rad",     "alpha3_rad",
+      "w_rel_x_rad_s", "w_rel_y_rad_s",  "w_rel_z_rad_s",  "displacement_m",
+      "dV_along_m_s",  "dV_cross_m_s",   "M_cmd_x_Nm",     "M_cmd_y_Nm",
+      "M_cmd_z_Nm",    "M_applied_x_Nm", "M_applied_y_Nm", "M_applied_z_Nm"};
+  for (int i = 0; i < n_wheels; ++i) header.push_back(fmt::format("h_{}_Nms", i + 1));
+  for (const char* h : {"torque_saturated", "in_deadband", "momentum_saturated", "lyapunov_J"})
+    header.emplace_back(h);
+  file_.Write(CsvRow(header));
 }
 
 void SimulationCsvWriter::Write(const SimulationRow& r) {
-  fmt::print(f_,
-             "{:.4f},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6f},{:.9e},{:.9e},{:.6e},{:.6e},"
-             "{:.6e},{:.6e},{:.6e},{:.6e}",
-             r.t, r.euler_231.x(), r.euler_231.y(), r.euler_231.z(), r.w_RC_C.x(), r.w_RC_C.y(),
-             r.w_RC_C.z(), r.displacement, r.dV_along, r.dV_cross, r.commanded_B.x(),
-             r.commanded_B.y(), r.commanded_B.z(), r.applied_B.x(), r.applied_B.y(),
-             r.applied_B.z());
-  for (int i = 0; i < r.h.size(); ++i) fmt::print(f_, ",{:.9e}", r.h[i]);
-  fmt::print(f_, ",{},{},{},{:.9e}\n", int(r.torque_saturated), int(r.in_deadband),
-             int(r.momentum_saturated), r.lyapunov);
+  std::vector<std::string> fields;
+  fields.reserve(20 + static_cast<std::size_t>(r.h.size()));
+  const auto add = [&](const auto& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) fields.push_back(CsvNumber(v[i]));
+  };
+  fields.push_back(CsvNumber(r.t));
+  add(r.euler_231);
+  add(r.w_RC_C);
+  for (const double v : {r.displacement, r.dV_along, r.dV_cross}) fields.push_back(CsvNumber(v));
+  add(r.commanded_B);
+  add(r.applied_B);
+  add(r.h);
+  for (const bool flag : {r.torque_saturated, r.in_deadband, r.momentum_saturated})
+    fields.push_back(CsvInteger(flag ? 1 : 0));
+  fields.push_back(CsvNumber(r.lyapunov));
+  file_.Write(CsvRow(fields));
 }
 
-void SimulationCsvWriter::Finish() {
-  const bool bad = std::ferror(f_) != 0;
-  const int rc = std::fclose(f_);
-  f_ = nullptr;
-  std::error_code ec;
-  if (bad || rc != 0) {
-    std::filesystem::remove(tmp_, ec);
-    throw InputError::Detail(path_.string(), "", "write failed");
-  }
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec) {
-    std::filesystem::remove(tmp_, ec);
-    throw InputError::Detail(path_.string(), "", "cannot move the finished file into place");
-  }
-}
+void SimulationCsvWriter::Finish() { file_.Commit(); }
 
 }  // namespace acsroute

@@ -5,11 +5,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <set>
 #include <stdexcept>
 #include <system_error>
+
+#include "acsroute/io/atomic_file.hpp"
 
 namespace acsroute {
 namespace {
@@ -858,27 +859,6 @@ std::string RenderMarkdown(const ReportDocument& doc, const std::filesystem::pat
   }
   if (!doc.footer.empty()) o += fmt::format("---\n\n{}\n", EscapeMarkdown(doc.footer));
   return o;
-}
-
-void WriteFileAtomic(const std::filesystem::path& path, std::string_view content) {
-  const std::string tmp = path.string() + ".partial";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot open file for writing", path.string()));
-  const bool wrote = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  const bool flushed = std::fflush(f) == 0;
-  const bool closed = std::fclose(f) == 0;
-  std::error_code ec;
-  if (!wrote || !flushed || !closed) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("{}: write failed", path.string()));
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(
-        fmt::format("{}: cannot move the finished file into place", path.string()));
-  }
 }
 
 void WriteHtmlReport(const ReportDocument& doc, const std::filesystem::path& path) {

@@ -1,6 +1,6 @@
 // Tests of the generic report renderers: number and tick formatting, decimation, SVG robustness,
-// HTML well-formedness (own strict checker, xmllint, headless Chromium), Markdown links, atomic
-// writes.
+// HTML well-formedness (own strict checker, xmllint, headless Chromium), Markdown links,
+// unwritable plot directories.
 #include "acsroute/report/report.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "acsroute/io/atomic_file.hpp"
 #include "html_check.hpp"
 
 namespace acsroute {
@@ -19,25 +20,7 @@ namespace fs = std::filesystem;
 using test_util::CheckHtml;
 using test_util::HasToken;
 using test_util::ReadText;
-
-// A fresh directory per test, removed at the end.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag)
-      : path_(fs::temp_directory_path() /
-              ("acsroute_report_" + tag + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using test_util::TempDir;
 
 // All "points" attributes of the polylines, parsed.
 std::vector<std::vector<std::pair<double, double>>> Polylines(const std::string& svg) {
@@ -343,8 +326,8 @@ TEST(ReportHtml, ParsesAsXmlWithLibxml2) {
   if (!test_util::HaveCommand("xmllint"))
     ACSROUTE_SKIP_OR_FAIL_WITHOUT_TOOL(
         "xmllint not installed: run scripts/install-deps.sh (libxml2-utils)");
-  TempDir dir("xmllint");
-  const fs::path file = dir.path() / "report.html";
+  TempDir dir("report_xmllint");
+  const fs::path file = dir.path / "report.html";
   WriteHtmlReport(SampleDocument(), file);
   const test_util::CommandResult r =
       test_util::RunCommand("xmllint --noout --nonet " + file.string());
@@ -356,11 +339,10 @@ TEST(ReportHtml, RendersInHeadlessChromiumWithoutPageErrors) {
   const std::string chromium = test_util::FindChromium();
   if (chromium.empty())
     ACSROUTE_SKIP_OR_FAIL_WITHOUT_TOOL("chromium not installed: run scripts/install-deps.sh");
-  TempDir dir("chromium");
-  const fs::path html = dir.path() / "report.html", png = dir.path() / "report.png";
+  TempDir dir("report_chromium");
+  const fs::path html = dir.path / "report.html", png = dir.path / "report.png";
   WriteHtmlReport(SampleDocument(), html);
-  const test_util::ChromiumRender r =
-      test_util::RenderWithChromium(chromium, html, png, dir.path());
+  const test_util::ChromiumRender r = test_util::RenderWithChromium(chromium, html, png, dir.path);
   ASSERT_EQ(r.code, 0) << r.log;
   EXPECT_TRUE(r.errors.empty()) << r.errors.front();
   const test_util::PngInfo info = test_util::ReadPngInfo(png);
@@ -377,23 +359,23 @@ TEST(ReportHtml, ChromiumPageErrorFilterCatchesAScriptError) {
   const std::string chromium = test_util::FindChromium();
   if (chromium.empty())
     ACSROUTE_SKIP_OR_FAIL_WITHOUT_TOOL("chromium not installed: run scripts/install-deps.sh");
-  TempDir dir("chromium_bad");
-  const fs::path html = dir.path() / "bad.html", png = dir.path() / "bad.png";
+  TempDir dir("report_chromium_bad");
+  const fs::path html = dir.path / "bad.html", png = dir.path / "bad.png";
   WriteFileAtomic(html,
                   "<!DOCTYPE html><html><body><p>x</p><script>no_such_fn();</script>"
                   "</body></html>");
   const test_util::ChromiumRender r =
-      test_util::RenderWithChromium(chromium, html, png, dir.path(), 400);
+      test_util::RenderWithChromium(chromium, html, png, dir.path, 400);
   ASSERT_EQ(r.code, 0) << r.log;
   ASSERT_FALSE(r.errors.empty()) << r.log;
   EXPECT_NE(r.errors.front().find("no_such_fn"), std::string::npos) << r.errors.front();
 }
 
 TEST(ReportMarkdown, LinksOnlyFilesThatExistAndEscapesTables) {
-  TempDir dir("markdown");
-  const fs::path md = dir.path() / "report.md";
+  TempDir dir("report_markdown");
+  const fs::path md = dir.path / "report.md";
   const fs::path svg_dir = WriteMarkdownReport(SampleDocument(), md);
-  EXPECT_EQ(svg_dir, dir.path() / "report-plots");
+  EXPECT_EQ(svg_dir, dir.path / "report-plots");
   const std::string text = ReadText(md);
   int links = 0, anchors = 0;
   for (const std::string& target : test_util::MarkdownLinkTargets(text)) {
@@ -404,7 +386,7 @@ TEST(ReportMarkdown, LinksOnlyFilesThatExistAndEscapesTables) {
       continue;
     }
     ++links;
-    const fs::path file = dir.path() / target;
+    const fs::path file = dir.path / target;
     EXPECT_TRUE(fs::exists(file)) << file;
     const std::string svg = ReadText(file);
     EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
@@ -422,25 +404,17 @@ TEST(ReportMarkdown, LinksOnlyFilesThatExistAndEscapesTables) {
 TEST(ReportMarkdown, DuplicatePlotIdsAreRejected) {
   ReportDocument d = SampleDocument();
   d.sections.back().blocks.push_back(TimePlot(5));  // a second "torque"
-  TempDir dir("dup");
-  EXPECT_THROW(RenderMarkdown(d, dir.path(), ""), std::invalid_argument);
+  TempDir dir("report_dup");
+  EXPECT_THROW(RenderMarkdown(d, dir.path, ""), std::invalid_argument);
   EXPECT_THROW(RenderHtml(d), std::invalid_argument);
 }
 
-TEST(ReportWrite, AtomicWriteReplacesTheFileAndUnwritablePathsNameThePath) {
-  TempDir dir("write");
-  const fs::path f = dir.path() / "out.html";
-  WriteFileAtomic(f, "first");
-  WriteFileAtomic(f, "second");
-  EXPECT_EQ(ReadText(f), "second");
-  EXPECT_FALSE(fs::exists(f.string() + ".partial"));
-  const fs::path bad = dir.path() / "no-such-dir" / "out.html";
-  try {
-    WriteFileAtomic(bad, "x");
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), bad.string() + ": cannot open file for writing");
-  }
+// The atomic writer the reports use is tested in tests/io/atomic_file_test.cpp.
+TEST(ReportWrite, UnwritablePlotDirectoryNamesThePath) {
+  TempDir dir("report_write");
+  const fs::path f = dir.path / "out.html";
+  WriteHtmlReport(SampleDocument(), f);
+  EXPECT_TRUE(fs::exists(f));
   // The SVG directory cannot be created under a regular file.
   try {
     RenderMarkdown(SampleDocument(), f / "plots", "plots/");

@@ -12,20 +12,29 @@
 
 namespace acsroute {
 
-/// The summary as JSON. Keys (stable, documented in docs/cli.md): scenario, route,
-/// duration_s, route_length_m, max_off_nadir_deg, min_sin_zeta, max_reference_rate_rad_s,
-/// max_reference_acceleration_rad_s2, max_image_velocity_residual_m_s,
-/// image_velocity_residual_relative, min_range_m, max_range_m, samples, geometry_ok,
-/// geometry_failure (null or {kind, t_s, p, value, limit, message}).
+/// The reference maxima every output of a reference reports (`reference --json` and the
+/// screen's "reference"): duration_s, samples, max_reference_rate_rad_s,
+/// max_reference_acceleration_rad_s2, max_off_nadir_deg, min_sin_zeta. Non-finite numbers are
+/// null.
+nlohmann::json ReferenceMaximaJson(const ReferenceSummary& summary);
+
+/// A geometry failure: kind (GeometryFailureName), t_s, p (route parameter), message.
+nlohmann::json GeometryFailureJson(const GeometryFailure& failure);
+
+/// The summary as JSON. Keys (stable, documented in docs/cli.md): those of ReferenceMaximaJson
+/// and scenario, route, route_length_m, max_image_velocity_residual_m_s,
+/// image_velocity_residual_relative, min_range_m, max_range_m, geometry_ok, geometry_failure
+/// (null, or GeometryFailureJson with value and limit in SI).
 nlohmann::json ReferenceSummaryJson(const Scenario& scenario, const ReferenceTrajectory& traj);
 
 /// Human-readable summary (several lines, ends with a newline).
 std::string ReferenceSummaryText(const Scenario& scenario, const ReferenceTrajectory& traj);
 
-/// Writes the time series as CSV: t_s, p, lat_deg, lon_deg (geodetic, of the target),
-/// q_IR_w, q_IR_x, q_IR_y, q_IR_z, w_IR_R_{x,y,z}_rad_s, wdot_IR_R_{x,y,z}_rad_s2, range_m,
-/// off_nadir_deg, sin_zeta. The file appears complete or not at all (written beside, renamed).
-/// Throws InputError if the file cannot be written.
+/// Writes the time series as CSV (csv.hpp dialect: shortest round-trip numbers): t_s, p, lat_deg,
+/// lon_deg (geodetic, of the target), q_IR_w, q_IR_x, q_IR_y, q_IR_z, w_IR_R_{x,y,z}_rad_s,
+/// wdot_IR_R_{x,y,z}_rad_s2, range_m, off_nadir_deg, sin_zeta. The file appears complete or not at
+/// all (AtomicFile). Throws std::runtime_error "PATH: cannot open file for writing: REASON" (or a
+/// write failure).
 void WriteReferenceCsv(const std::filesystem::path& path, const Scenario& scenario,
                        const ReferenceTrajectory& traj);
 

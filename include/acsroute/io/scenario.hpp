@@ -28,9 +28,13 @@ Scenario ParseScenario(const nlohmann::json& doc, const std::string& file,
 /// Parses a JSON text, throwing InputError "FILE: invalid JSON at line L, column C: ..." on a
 /// syntax error. Shared by every reader of user JSON.
 nlohmann::json ParseJsonText(const std::string& text, const std::string& file);
-/// Reads a file and parses it (InputError if missing/unreadable: "FILE: cannot open file").
-/// Both readers also reject a key repeated within one object ("FILE: PATH: duplicate key 'k'"):
-/// plain JSON would silently keep the last one.
+/// Reads a user's input file whole. Throws InputError "FILE: cannot open file (it is a
+/// directory)", "FILE: cannot open file" or "FILE: cannot read file". Shared by every reader of
+/// input files (scenarios, route sets, results.jsonl on resume).
+std::string ReadTextFile(const std::filesystem::path& path);
+/// Reads a file (ReadTextFile) and parses it (InputError if missing/unreadable: "FILE: cannot open
+/// file"). Both readers also reject a key repeated within one object ("FILE: PATH: duplicate key
+/// 'k'"): plain JSON would silently keep the last one.
 nlohmann::json ReadJsonFile(const std::filesystem::path& path);
 
 /// Short phrase naming a JSON value for the "found ..." part of an InputError:

@@ -152,18 +152,13 @@ std::string RenderHtml(const ReportDocument& doc);
 std::string RenderMarkdown(const ReportDocument& doc, const std::filesystem::path& svg_dir,
                            const std::string& link_prefix);
 
-/// Writes `content` to `path.partial` and renames it onto `path`, so the file appears complete
-/// or not at all. The parent directory must exist. Throws std::runtime_error
-/// "PATH: cannot open file for writing" / "PATH: write failed" / "PATH: cannot move the
-/// finished file into place" (the partial file is removed).
-void WriteFileAtomic(const std::filesystem::path& path, std::string_view content);
-
-/// RenderHtml written atomically to `path` (throws as WriteFileAtomic).
+/// RenderHtml written atomically to `path` (WriteFileAtomic, io/atomic_file.hpp; throws
+/// std::runtime_error naming the path).
 void WriteHtmlReport(const ReportDocument& doc, const std::filesystem::path& path);
 
 /// RenderMarkdown written atomically to `md_path`, with the plots in the directory
 /// `md_path.parent_path() / (md_path.stem() + "-plots")` linked as "STEM-plots/ID.svg".
-/// Returns that directory. Throws as RenderMarkdown and WriteFileAtomic.
+/// Returns that directory. Throws as RenderMarkdown and WriteFileAtomic (io/atomic_file.hpp).
 std::filesystem::path WriteMarkdownReport(const ReportDocument& doc,
                                           const std::filesystem::path& md_path);
 
