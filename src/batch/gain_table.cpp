@@ -3,16 +3,20 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
-#include <exception>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <utility>
+#include <variant>
 
+#include "acsroute/batch/sweep.hpp"
+#include "acsroute/io/csv.hpp"
 #include "acsroute/io/input_error.hpp"
+#include "acsroute/io/json_number.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace acsroute {
 namespace {
@@ -106,161 +110,161 @@ Sweep LoadSweep(const std::filesystem::path& path) {
   return s;
 }
 
+namespace {
+
+// The labels of cell c, one per axis (the last axis varies fastest).
+std::vector<std::size_t> CellChoice(const Sweep& sw, std::size_t c) {
+  std::vector<std::size_t> idx(sw.axes.size());
+  for (std::size_t k = sw.axes.size(); k-- > 0;) {
+    idx[k] = c % sw.axes[k].labels.size();
+    c /= sw.axes[k].labels.size();
+  }
+  return idx;
+}
+
+GainRow CellRow(const Sweep& sw, std::size_t c) {
+  GainRow r;
+  r.index = c;
+  const std::vector<std::size_t> idx = CellChoice(sw, c);
+  for (std::size_t k = 0; k < sw.axes.size(); ++k) r.labels.push_back(sw.axes[k].labels[idx[k]]);
+  return r;
+}
+
+// The base with the cell's patches applied in axis order, named "FILE cell C AXIS=LABEL ...".
+SweepCase CellCase(const Sweep& sw, std::size_t c) {
+  SweepCase sc;
+  sc.scenario = sw.base;
+  sc.location = fmt::format("{} cell {}", sw.file, c);
+  const std::vector<std::size_t> idx = CellChoice(sw, c);
+  for (std::size_t k = 0; k < sw.axes.size(); ++k) {
+    MergeScenarioPatch(sc.scenario, sw.axes[k].patches[idx[k]]);
+    sc.location += fmt::format(" {}={}", sw.axes[k].name, sw.axes[k].labels[idx[k]]);
+  }
+  return sc;
+}
+
+// The pipeline with gain design forced on one cell's scenario.
+GainRow EvaluateCell(const Sweep& sw, std::size_t c, const Scenario& sc) {
+  GainRow r = CellRow(sw, c);
+  PipelineOptions po;
+  po.force_tune = true;
+  po.confirm = sw.confirm;
+  const PipelineResult p = RunPipeline(sc, po);
+  r.ok = true;
+  r.verdict = p.verdict;
+  if (!p.tuning) {
+    r.error = p.reasons.empty() ? "no gain design" : p.reasons.front();
+    return r;
+  }
+  const TuningResult& t = *p.tuning;
+  r.k_a = t.k_a;
+  r.k_omega = t.k_omega;
+  const Prediction& pr = t.predicted;
+  r.w_n_min = std::min({pr.axes[0].w_n, pr.axes[1].w_n, pr.axes[2].w_n});
+  r.w_n_max = pr.bandwidth;
+  r.zeta_min = pr.zeta_min;
+  r.zeta_max = pr.zeta_max;
+  r.pred_displacement = pr.max_displacement;
+  r.pred_dV_along = pr.max_dV_along;
+  r.pred_dV_cross = pr.max_dV_cross;
+  r.margin_displacement = pr.max_displacement > 0
+                              ? sc.mission.targets.max_displacement / pr.max_displacement - 1
+                              : Nan();
+  const double dv = std::max(pr.max_dV_along, pr.max_dV_cross);
+  r.margin_dV = dv > 0 ? sc.mission.targets.max_image_velocity_error / dv - 1 : Nan();
+  r.binding = t.binding.empty() ? "" : t.binding.front();
+  r.solvers_agree = t.solvers_agree;
+  if (p.simulation) {
+    r.sim_displacement = p.simulation->max_displacement;
+    r.sim_dV_along = p.simulation->max_dV_along;
+    r.sim_dV_cross = p.simulation->max_dV_cross;
+    r.sim_within_bounds = true;
+    for (const ConfirmationRow& cr : p.confirmation) r.sim_within_bounds &= !cr.exceeded;
+  }
+  return r;
+}
+
+}  // namespace
+
 std::vector<GainRow> RunGainTable(const Sweep& sw, int threads,
                                   const std::function<void()>& on_done) {
-  const std::size_t n = sw.cells();
-  std::vector<GainRow> rows(n);
-  auto run_cell = [&](std::size_t c) {
-    GainRow& r = rows[c];
-    r.index = c;
-    json doc = sw.base;
-    std::size_t rem = c;
-    // Last axis varies fastest.
-    std::vector<std::size_t> idx(sw.axes.size());
-    for (std::size_t k = sw.axes.size(); k-- > 0;) {
-      idx[k] = rem % sw.axes[k].labels.size();
-      rem /= sw.axes[k].labels.size();
-    }
-    std::string where = sw.file + " cell " + std::to_string(c);
-    for (std::size_t k = 0; k < sw.axes.size(); ++k) {
-      r.labels.push_back(sw.axes[k].labels[idx[k]]);
-      doc.merge_patch(sw.axes[k].patches[idx[k]]);
-      where += fmt::format(" {}={}", sw.axes[k].name, sw.axes[k].labels[idx[k]]);
-    }
-    try {
-      const Scenario sc = ParseScenario(doc, where, sw.base_dir);
-      PipelineOptions po;
-      po.force_tune = true;
-      po.confirm = sw.confirm;
-      const PipelineResult p = RunPipeline(sc, po);
-      r.ok = true;
-      r.verdict = p.verdict;
-      if (!p.tuning) {
-        r.error = p.reasons.empty() ? "no gain design" : p.reasons.front();
-        return;
-      }
-      const TuningResult& t = *p.tuning;
-      r.k_a = t.k_a;
-      r.k_omega = t.k_omega;
-      const Prediction& pr = t.predicted;
-      r.w_n_min = std::min({pr.axes[0].w_n, pr.axes[1].w_n, pr.axes[2].w_n});
-      r.w_n_max = pr.bandwidth;
-      r.zeta_min = pr.zeta_min;
-      r.zeta_max = pr.zeta_max;
-      r.pred_displacement = pr.max_displacement;
-      r.pred_dV_along = pr.max_dV_along;
-      r.pred_dV_cross = pr.max_dV_cross;
-      r.margin_displacement = pr.max_displacement > 0
-                                  ? sc.mission.targets.max_displacement / pr.max_displacement - 1
-                                  : Nan();
-      const double dv = std::max(pr.max_dV_along, pr.max_dV_cross);
-      r.margin_dV = dv > 0 ? sc.mission.targets.max_image_velocity_error / dv - 1 : Nan();
-      r.binding = t.binding.empty() ? "" : t.binding.front();
-      r.solvers_agree = t.solvers_agree;
-      if (p.simulation) {
-        r.sim_displacement = p.simulation->max_displacement;
-        r.sim_dV_along = p.simulation->max_dV_along;
-        r.sim_dV_cross = p.simulation->max_dV_cross;
-        r.sim_within_bounds = true;
-        for (const ConfirmationRow& cr : p.confirmation) r.sim_within_bounds &= !cr.exceeded;
-      }
-    } catch (const std::exception& e) {
-      r.ok = false;
-      r.error = e.what();
-    }
+  std::vector<GainRow> rows;
+  rows.reserve(sw.cells());
+  SweepTask<GainRow> task;
+  task.count = sw.cells();
+  task.base_dir = sw.base_dir;
+  task.threads = threads;
+  task.make_case = [&](std::size_t c) { return CellCase(sw, c); };
+  task.evaluate = [&](std::size_t c, const Scenario& sc) { return EvaluateCell(sw, c, sc); };
+  task.error_row = [&](std::size_t c, const std::string& message) {
+    GainRow r = CellRow(sw, c);
+    r.error = message;
+    return r;
   };
-#ifdef _OPENMP
-  const int nt = threads > 0 ? threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-  for (long c = 0; c < static_cast<long>(n); ++c) {
-    run_cell(static_cast<std::size_t>(c));
-    if (on_done) {
-#pragma omp critical(acsroute_gain_table_progress)
-      on_done();
-    }
-  }
-#else
-  (void)threads;
-  for (std::size_t c = 0; c < n; ++c) {
-    run_cell(c);
-    if (on_done) on_done();
-  }
-#endif
+  if (on_done) task.on_finished = [&](std::size_t, const GainRow&) { on_done(); };
+  task.deliver = [&](std::size_t, GainRow&& r) { rows.push_back(std::move(r)); };
+  RunSweep(task);
   return rows;
 }
 
 namespace {
 
-std::string Csv(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : ""; }
-std::string CsvText(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-const char* kColumns[] = {"verdict",
-                          "k_a_Nm",
-                          "k_omega_Nms",
-                          "natural_frequency_min_rad_s",
-                          "natural_frequency_max_rad_s",
-                          "damping_ratio_min",
-                          "damping_ratio_max",
-                          "predicted_max_displacement_m",
-                          "predicted_max_image_velocity_error_along_m_s",
-                          "predicted_max_image_velocity_error_cross_m_s",
-                          "margin_displacement",
-                          "margin_image_velocity_error",
-                          "binding_constraint",
-                          "solvers_agree",
-                          "simulated_max_displacement_m",
-                          "simulated_max_image_velocity_error_along_m_s",
-                          "simulated_max_image_velocity_error_cross_m_s",
-                          "simulated_within_bounds",
-                          "error"};
+// A value of the table: text, a number (NaN: not applicable) or a flag (none: not applicable).
+using Value = std::variant<std::string, double, std::optional<bool>>;
 
-std::vector<std::string> Cells(const GainRow& r) {
-  return {r.ok ? r.verdict : "error",
-          Csv(r.k_a),
-          Csv(r.k_omega),
-          Csv(r.w_n_min),
-          Csv(r.w_n_max),
-          Csv(r.zeta_min),
-          Csv(r.zeta_max),
-          Csv(r.pred_displacement),
-          Csv(r.pred_dV_along),
-          Csv(r.pred_dV_cross),
-          Csv(r.margin_displacement),
-          Csv(r.margin_dV),
-          r.binding,
-          r.ok && std::isfinite(r.k_a) ? (r.solvers_agree ? "true" : "false") : "",
-          Csv(r.sim_displacement),
-          Csv(r.sim_dV_along),
-          Csv(r.sim_dV_cross),
-          std::isfinite(r.sim_displacement) ? (r.sim_within_bounds ? "true" : "false") : "",
-          r.error};
+// The columns after the axis labels, key and value, in CSV order: the one list the CSV header,
+// the CSV rows and the JSON objects are made from.
+std::vector<std::pair<const char*, Value>> Columns(const GainRow& r) {
+  const std::optional<bool> agree =
+      r.ok && std::isfinite(r.k_a) ? std::optional<bool>(r.solvers_agree) : std::nullopt;
+  const std::optional<bool> within =
+      std::isfinite(r.sim_displacement) ? std::optional<bool>(r.sim_within_bounds) : std::nullopt;
+  return {{"verdict", r.ok ? r.verdict : std::string("error")},
+          {"k_a_Nm", r.k_a},
+          {"k_omega_Nms", r.k_omega},
+          {"natural_frequency_min_rad_s", r.w_n_min},
+          {"natural_frequency_max_rad_s", r.w_n_max},
+          {"damping_ratio_min", r.zeta_min},
+          {"damping_ratio_max", r.zeta_max},
+          {"predicted_max_displacement_m", r.pred_displacement},
+          {"predicted_max_image_velocity_error_along_m_s", r.pred_dV_along},
+          {"predicted_max_image_velocity_error_cross_m_s", r.pred_dV_cross},
+          {"margin_displacement", r.margin_displacement},
+          {"margin_image_velocity_error", r.margin_dV},
+          {"binding_constraint", r.binding},
+          {"solvers_agree", agree},
+          {"simulated_max_displacement_m", r.sim_displacement},
+          {"simulated_max_image_velocity_error_along_m_s", r.sim_dV_along},
+          {"simulated_max_image_velocity_error_cross_m_s", r.sim_dV_cross},
+          {"simulated_within_bounds", within},
+          {"error", r.error}};
+}
+
+std::string CsvValue(const Value& v) {
+  if (const auto* text = std::get_if<std::string>(&v)) return *text;
+  if (const auto* number = std::get_if<double>(&v)) return CsvNumber(*number);
+  return CsvBool(std::get<std::optional<bool>>(v));
+}
+
+json JsonValue(const Value& v) {
+  if (const auto* text = std::get_if<std::string>(&v)) return *text;
+  if (const auto* number = std::get_if<double>(&v)) return detail::JsonNumber(*number);
+  const std::optional<bool>& flag = std::get<std::optional<bool>>(v);
+  return flag ? json(*flag) : json();
 }
 
 }  // namespace
 
 std::string GainTableCsv(const Sweep& sw, const std::vector<GainRow>& rows) {
-  std::string out = "cell";
-  for (const SweepAxis& a : sw.axes) {
-    out += ',';
-    out += CsvText(a.name);
-  }
-  for (const char* c : kColumns) out += std::string(",") + c;
-  out += "\n";
+  std::vector<std::string> header = {"cell"};
+  for (const SweepAxis& a : sw.axes) header.push_back(a.name);
+  for (const auto& [key, value] : Columns(GainRow{})) header.emplace_back(key);
+  std::string out = CsvRow(header);
   for (const GainRow& r : rows) {
-    out += std::to_string(r.index);
-    for (const std::string& l : r.labels) {
-      out += ',';
-      out += CsvText(l);
-    }
-    for (const std::string& c : Cells(r)) {
-      out += ',';
-      out += CsvText(c);
-    }
-    out += "\n";
+    std::vector<std::string> fields = {CsvInteger(static_cast<std::int64_t>(r.index))};
+    fields.insert(fields.end(), r.labels.begin(), r.labels.end());
+    for (const auto& [key, value] : Columns(r)) fields.push_back(CsvValue(value));
+    out += CsvRow(fields);
   }
   return out;
 }
@@ -307,17 +311,7 @@ json GainTableJson(const Sweep& sw, const std::vector<GainRow>& rows) {
     json in;
     for (std::size_t k = 0; k < sw.axes.size(); ++k) in[sw.axes[k].name] = r.labels[k];
     j["inputs"] = in;
-    const std::vector<std::string> c = Cells(r);
-    for (std::size_t k = 0; k < c.size(); ++k) {
-      const std::string key = kColumns[k];
-      if (key == "verdict" || key == "binding_constraint" || key == "error") {
-        j[key] = c[k];
-      } else if (key == "solvers_agree" || key == "simulated_within_bounds") {
-        j[key] = c[k].empty() ? json(nullptr) : json(c[k] == "true");
-      } else {
-        j[key] = c[k].empty() ? json(nullptr) : json(std::stod(c[k]));
-      }
-    }
+    for (const auto& [key, value] : Columns(r)) j[key] = JsonValue(value);
     arr.push_back(j);
   }
   return arr;

@@ -20,6 +20,7 @@
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/progress.hpp"
 #include "cli_runner.hpp"
+#include "test_util.hpp"
 
 namespace acsroute {
 namespace {
@@ -30,12 +31,8 @@ const std::string kSrc = ACSROUTE_SOURCE_DIR;
 
 json Base() { return ReadJsonFile(kSrc + "/scenarios/paper-l1000.json"); }
 
-std::string ReadText(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_util::ReadText;
+using test_util::TempDir;
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> out;
@@ -43,18 +40,6 @@ std::vector<std::string> Lines(const std::string& text) {
   for (std::string l; std::getline(in, l);) out.push_back(l);
   return out;
 }
-
-// A fresh directory under /tmp, removed at the end of the test.
-struct TempDir {
-  std::filesystem::path path;
-  explicit TempDir(const std::string& name)
-      : path(std::filesystem::temp_directory_path() /
-             ("acsroute_batch_" + name + "_" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() { std::filesystem::remove_all(path); }
-};
 
 // Short spans (60 s of the paper span) keep the pipeline fast in tests.
 const char* kShortSet =
@@ -194,7 +179,7 @@ TEST(BatchShard, ShardsPartitionTheCandidates) {
 
 TEST(BatchRun, ShardResultsConcatenateToTheWholeRun) {
   const RouteSet set = ParseRouteSet(kShortSet, "r.jsonl", Base());
-  TempDir d("shard");
+  TempDir d("batch_shard");
   BatchOptions o;
   std::set<std::string> ids;
   for (std::size_t i = 0; i < 2; ++i) {
@@ -208,7 +193,7 @@ TEST(BatchRun, ShardResultsConcatenateToTheWholeRun) {
 
 TEST(BatchRun, ResumeAfterAKilledRunRecomputesOnlyTheTruncatedAndMissingCandidates) {
   const RouteSet set = ParseRouteSet(kShortSet, "r.jsonl", Base());
-  TempDir d("resume");
+  TempDir d("batch_resume");
   BatchOptions o;
   o.out_dir = d.path;
   const BatchOutcome first = RunBatch(set, kSrc, CheckOnlyEvaluator(), o);
@@ -251,7 +236,7 @@ TEST(BatchRun, ResultsAreIdenticalForOneAndTwoThreads) {
   PipelineOptions po;
   po.force_tune = true;
   const CandidateEvaluator evaluate = PipelineEvaluator(po);
-  TempDir d("threads");
+  TempDir d("batch_threads");
   std::array<std::string, 2> summary;
   std::array<std::set<std::string>, 2> results;
   for (int t = 1; t <= 2; ++t) {
@@ -329,7 +314,7 @@ TEST(Progress, FormatShowsDoneTotalRateAndEta) {
 
 TEST(BatchReport, OneRowPerCandidateInSummaryOrderColouredByVerdictAndMargin) {
   const RouteSet set = ParseRouteSet(kShortSet, "r.jsonl", Base());
-  TempDir d("report");
+  TempDir d("batch_report");
   BatchOptions o;
   o.out_dir = d.path;
   const BatchOutcome r = RunBatch(set, kSrc, CheckOnlyEvaluator(), o);
@@ -363,7 +348,7 @@ TEST(BatchReport, PerCandidateReportsAreWrittenUnderFileSafeNames) {
   EXPECT_EQ(ReportFileStem("#2", 2), "_2-2");
   const RouteSet set =
       ParseRouteSet(Lines(kShortSet)[0] + "\n" + Lines(kShortSet)[4] + "\n", "r.jsonl", Base());
-  TempDir d("reports");
+  TempDir d("batch_reports");
   BatchOptions o;
   o.out_dir = d.path;
   std::filesystem::create_directories(d.path / "reports");
@@ -389,7 +374,7 @@ using acsroute::testing::RunCli;
 using acsroute::testing::RunResult;
 
 TEST(BatchCli, ErrorRowGivesExitCode2AndTheOthersGoOn) {
-  TempDir d("cli");
+  TempDir d("batch_cli");
   const std::filesystem::path routes = d.path / "routes.jsonl";
   std::ofstream(routes) << kShortSet;
   const std::string base = " --base " + kSrc + "/scenarios/paper-l1000.json";

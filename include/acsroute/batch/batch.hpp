@@ -2,10 +2,12 @@
 /// @file batch.hpp
 /// Batch runs over a set of candidate routes (issue "acsroute batch"): parse the route set
 /// (JSON array, JSON Lines or a GeoJSON FeatureCollection), build each candidate's scenario as
-/// the base scenario merge-patched with the entry (RFC 7386), evaluate the candidates in
-/// parallel (OpenMP; each candidate independent, so the results do not depend on the thread
-/// count), stream one JSON line per candidate to results.jsonl (flushed as it finishes, resumable)
-/// and sort a summary table. docs/batch.md describes the formats. Layer: io.
+/// the base scenario merge-patched with the entry (MergeScenarioPatch, RFC 7386), evaluate the
+/// candidates in parallel with the sweep engine (sweep.hpp, OpenMP; each candidate independent,
+/// so the results do not depend on the thread count), stream one JSON line per candidate to
+/// results.jsonl (flushed as it finishes, resumable) and sort a summary table. docs/batch.md
+/// describes the formats. Sources: route_set.cpp (readers), batch.cpp (evaluators, runner),
+/// batch_output.cpp (results.jsonl, summary.csv). Layer: batch.
 
 #include <cstddef>
 #include <filesystem>
@@ -27,8 +29,8 @@ struct BatchCandidate {
   /// Where the entry is, used as the FILE part of its messages: "ROUTES:line 7 (id a)" (JSON
   /// Lines), "ROUTES[3] (id a)" (array), "ROUTES:features[2] (id a)" (GeoJSON).
   std::string location;
-  /// The candidate's scenario document: base.merge_patch(entry without "id"); its "name" is the
-  /// id unless the entry names itself. Null when `error` is set.
+  /// The candidate's scenario document: MergeScenarioPatch(base, entry without "id"); its "name"
+  /// is the id unless the entry names itself. Null when `error` is set.
   nlohmann::json scenario;
   std::string error;  ///< a problem with the entry itself (invalid JSON line, not an object, ...)
 };
@@ -131,9 +133,10 @@ CandidateEvaluator PipelineEvaluator(const PipelineOptions& options,
 /// "-INDEX" (so two ids never share a file).
 std::string ReportFileStem(const std::string& id, std::size_t index);
 
-/// Parses and evaluates one candidate; never throws: an entry error, an InputError of the
-/// scenario ("ROUTES:line 7 (id a): satellite.wheels.max_torque_Nm: expected ...") or any
-/// exception of the evaluator gives an error row with the message.
+/// Parses and evaluates one candidate, as RunBatch's workers do (detail::EvaluateSweepCase);
+/// never throws: an entry error, an InputError of the scenario ("ROUTES:line 7 (id a):
+/// satellite.wheels.max_torque_Nm: expected ...") or any exception of the evaluator gives an
+/// error row with the message (prefixed with the candidate's location).
 BatchRow EvaluateCandidate(const BatchCandidate& candidate, const std::filesystem::path& base_dir,
                            const CandidateEvaluator& evaluate);
 
@@ -145,12 +148,9 @@ void SortBatchRows(std::vector<BatchRow>& rows);
 /// verdict, min_hard_margin, binding_check, gains_source, k_a_Nm, k_omega_Nms,
 /// predicted_max_displacement_m, max_displacement_m, max_image_velocity_error_along_m_s,
 /// max_image_velocity_error_cross_m_s, saturated_fraction, reasons (joined by "; "), error.
-/// Empty field = not available. Fields with commas, quotes or newlines are quoted (RFC 4180).
+/// Empty field = not available. The dialect of csv.hpp: fields with commas, quotes, CR or LF are
+/// quoted (RFC 4180), numbers in shortest round-trip form.
 std::string BatchSummaryCsv(const std::vector<BatchRow>& rows);
-
-/// Writes `content` to path.partial and renames it into place (the file appears complete or not
-/// at all). Throws InputError(path, "", "cannot open file for writing") / write failures.
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
 
 struct BatchOptions {
   std::filesystem::path out_dir = "batch-out";  ///< created if missing
@@ -169,10 +169,12 @@ struct BatchOutcome {
 
 /// Runs the batch: selects the shard, reads DIR/results.jsonl when resuming (a truncated last
 /// line of a killed run is cut off and recomputed; any other bad line is an InputError), refuses
-/// an existing results.jsonl without `resume`, evaluates the rest in parallel appending one
-/// line per candidate (under a mutex, flushed), then writes DIR/summary.csv atomically.
-/// `base_dir` resolves the candidates' relative route files. Throws InputError for
-/// output-directory problems.
+/// an existing results.jsonl without `resume`, evaluates the rest with the sweep engine
+/// (RunSweep) appending one line per candidate as it finishes (one at a time, flushed), then
+/// writes DIR/summary.csv atomically (WriteFileAtomic). `base_dir` resolves the candidates'
+/// relative route files. Throws InputError for output-directory and results.jsonl problems (a
+/// write failure stops the run once the candidates in flight are done), std::runtime_error if
+/// the summary cannot be written.
 BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir,
                       const CandidateEvaluator& evaluate, const BatchOptions& options);
 

@@ -1,7 +1,8 @@
 #pragma once
 /// @file gain_table.hpp
 /// Gain tables for the ACS team (`acsroute gains`): the pipeline with gain design over a grid of
-/// scenario variants named by a sweep file (docs/gains.md), one row per cell. Layer: io.
+/// scenario variants named by a sweep file (docs/gains.md), one row per cell, run by the sweep
+/// engine of sweep.hpp (as `acsroute batch` is). Layer: batch.
 
 #include <filesystem>
 #include <functional>
@@ -53,14 +54,24 @@ struct GainRow {
   bool sim_within_bounds = false;  ///< every simulated maximum <= its bound
 };
 
-/// Runs every cell (in parallel with OpenMP when built with it; rows are in cell order and do
-/// not depend on the thread count). `on_done` is called after each cell (for progress).
+/// Runs every cell through the sweep engine (RunSweep: OpenMP, `threads` workers, 0 = OpenMP's
+/// default): the base merge-patched with the cell's axis patches (MergeScenarioPatch), parsed
+/// with the location "SWEEP cell C AXIS=LABEL ...", then RunPipeline with gain design forced
+/// (confirmation per Sweep::confirm). Rows are in cell order and do not depend on the thread
+/// count; a failing cell is an error row (ok false, `error` naming the cell). `on_done` is called
+/// after each cell, one call at a time (for progress).
 std::vector<GainRow> RunGainTable(const Sweep& sweep, int threads = 0,
                                   const std::function<void()>& on_done = {});
 
-/// CSV (header of stable keys with units, one line per row), Markdown table and JSON array.
+/// The table as CSV (csv.hpp dialect: numbers in shortest round-trip form, empty where not
+/// applicable): header "cell", the axis names, then the columns of docs/gains.md with units in
+/// their names; one line per row.
 std::string GainTableCsv(const Sweep& sweep, const std::vector<GainRow>& rows);
+/// The table as Markdown for reading (4 significant digits, ranges min-max, '-' where not
+/// applicable).
 std::string GainTableMarkdown(const Sweep& sweep, const std::vector<GainRow>& rows);
+/// The table as a JSON array: per row "cell", "inputs" (axis name -> label) and the CSV columns
+/// as keys (numbers at full precision, null where not applicable; flags as booleans).
 nlohmann::json GainTableJson(const Sweep& sweep, const std::vector<GainRow>& rows);
 
 }  // namespace acsroute

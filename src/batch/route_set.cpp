@@ -1,0 +1,231 @@
+// Route sets of `acsroute batch` (docs/batch.md "Inputs"): JSON Lines, a JSON array or a GeoJSON
+// FeatureCollection, each entry a candidate over the base scenario.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "acsroute/batch/batch.hpp"
+#include "acsroute/batch/sweep.hpp"
+#include "acsroute/io/geojson.hpp"
+#include "acsroute/io/input_error.hpp"
+#include "acsroute/io/scenario.hpp"
+
+namespace acsroute {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+// Where an entry is, for messages: the full form names the file ("r.jsonl:line 7"), the short
+// form is used inside another entry's message ("also line 3").
+struct Where {
+  std::string full, brief;
+};
+
+std::string TrimmedView(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+BatchCandidate MakeCandidate(const json& entry, std::size_t index, const Where& where,
+                             const json& base) {
+  BatchCandidate c;
+  c.index = index;
+  c.id = fmt::format("#{}", index);
+  c.location = where.full;
+  if (!entry.is_object()) {
+    c.location = fmt::format("{} (id {})", where.full, c.id);
+    c.error = InputError(c.location, "",
+                         "an object (a scenario, or an \"id\" and scenario keys over the base)",
+                         DescribeJsonValue(entry))
+                  .what();
+    return c;
+  }
+  json patch = entry;
+  if (entry.contains("id")) {
+    const json& id = entry.at("id");
+    if (id.is_string() && !id.get<std::string>().empty())
+      c.id = id.get<std::string>();
+    else if (id.is_number_integer())
+      c.id = id.dump();
+    else {
+      c.location = fmt::format("{} (id {})", where.full, c.id);
+      c.error = InputError(c.location, "id", "a non-empty string or an integer",
+                           id.is_string() ? "an empty string" : DescribeJsonValue(id))
+                    .what();
+      return c;
+    }
+    patch.erase("id");
+  }
+  c.location = fmt::format("{} (id {})", where.full, c.id);
+  json doc = base.is_object() ? base : json::object();
+  const bool named = patch.contains("name");
+  MergeScenarioPatch(doc, patch);
+  if (!named) doc["name"] = c.id;
+  c.scenario = std::move(doc);
+  return c;
+}
+
+// "FILE: invalid JSON at line 1, column C: ..." of a one-line text: the line number is the
+// entry's, already in FILE.
+std::string OneLineJsonError(std::string msg) {
+  const std::string from = "invalid JSON at line 1, column ";
+  if (const auto p = msg.find(from); p != std::string::npos)
+    msg.replace(p, from.size(), "invalid JSON at column ");
+  return msg;
+}
+
+RouteSet ParseJsonLines(const std::string& text, const std::string& file, const json& base,
+                        std::vector<Where>& wheres) {
+  RouteSet set;
+  set.format = "jsonl";
+  std::istringstream in(text);
+  std::string line;
+  for (std::size_t line_no = 1; std::getline(in, line); ++line_no) {
+    if (TrimmedView(line).empty()) continue;
+    const std::size_t index = set.candidates.size();
+    const Where where{fmt::format("{}:line {}", file, line_no), fmt::format("line {}", line_no)};
+    json entry;
+    try {
+      entry = ParseJsonText(line, where.full);
+    } catch (const InputError& e) {
+      BatchCandidate c;
+      c.index = index;
+      c.id = fmt::format("#{}", index);
+      c.location = fmt::format("{} (id {})", where.full, c.id);
+      // The message starts with where.full; name the candidate as every other message does.
+      c.error = c.location + OneLineJsonError(e.what()).substr(where.full.size());
+      set.candidates.push_back(std::move(c));
+      wheres.push_back(where);
+      continue;
+    }
+    set.candidates.push_back(MakeCandidate(entry, index, where, base));
+    wheres.push_back(where);
+  }
+  return set;
+}
+
+RouteSet ParseFeatureCollection(const json& doc, const std::string& file, const json& base,
+                                std::vector<Where>& wheres) {
+  if (!base.is_object())
+    throw InputError::Detail(file, "",
+                             "a GeoJSON route set needs --base SCENARIO (its features give only "
+                             "the routes)");
+  const std::vector<NamedLineString> lines = ParseGeoJsonFeatureCollection(doc, file);
+  // The features' positions in the file, in the order ParseGeoJsonFeatureCollection returns them.
+  std::vector<std::size_t> feature_index;
+  const json& features = doc.at("features");
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const json& g = features[i].at("geometry");
+    if (g.is_object() && g.contains("type") && g.at("type") == "LineString")
+      feature_index.push_back(i);
+  }
+  RouteSet set;
+  set.format = "geojson";
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    json points = json::array();
+    for (const LatLon& p : lines[k].waypoints) points.push_back({p.lat * kDeg, p.lon * kDeg});
+    json entry = {{"id", lines[k].id},
+                  {"route", {{"type", "waypoints"}, {"points_deg", std::move(points)}}}};
+    const Where where{fmt::format("{}:features[{}]", file, feature_index[k]),
+                      fmt::format("features[{}]", feature_index[k])};
+    set.candidates.push_back(MakeCandidate(entry, k, where, base));
+    wheres.push_back(where);
+  }
+  return set;
+}
+
+}  // namespace
+
+RouteSet ParseRouteSet(const std::string& text, const std::string& file, const json& base) {
+  const std::string trimmed = TrimmedView(text);
+  std::vector<Where> wheres;
+  RouteSet set;
+  if (trimmed.empty()) {
+    throw InputError(file, "",
+                     "a route set (a JSON array, JSON Lines or a GeoJSON FeatureCollection)",
+                     "an empty file");
+  } else if (trimmed.front() == '[') {
+    const json doc = ParseJsonText(text, file);
+    if (!doc.is_array())
+      throw InputError(file, "", "a JSON array of candidates", DescribeJsonValue(doc));
+    set.format = "array";
+    for (std::size_t i = 0; i < doc.size(); ++i) {
+      const Where where{fmt::format("{}[{}]", file, i), fmt::format("[{}]", i)};
+      set.candidates.push_back(MakeCandidate(doc[i], i, where, base));
+      wheres.push_back(where);
+    }
+  } else {
+    // One document (a FeatureCollection, or a single entry spread over lines) or JSON Lines.
+    std::optional<json> whole;
+    try {
+      whole = ParseJsonText(text, file);
+    } catch (const InputError&) {
+    }
+    if (whole && whole->is_object() && whole->value("type", json()) == "FeatureCollection") {
+      set = ParseFeatureCollection(*whole, file, base, wheres);
+    } else if (whole && trimmed.find('\n') != std::string::npos) {
+      set.format = "jsonl";
+      const Where where{fmt::format("{}:line 1", file), "line 1"};
+      set.candidates.push_back(MakeCandidate(*whole, 0, where, base));
+      wheres.push_back(where);
+    } else {
+      set = ParseJsonLines(text, file, base, wheres);
+    }
+  }
+  if (set.candidates.empty()) throw InputError(file, "", "at least one candidate", "none");
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < set.candidates.size(); ++i) {
+    const auto [it, inserted] = seen.emplace(set.candidates[i].id, i);
+    if (!inserted)
+      throw InputError(
+          wheres[i].full, "id", "a unique id",
+          fmt::format("\"{}\" (also {})", set.candidates[i].id, wheres[it->second].brief));
+  }
+  return set;
+}
+
+RouteSet ReadRouteSet(const std::filesystem::path& routes,
+                      const std::optional<std::filesystem::path>& base_path) {
+  json base;
+  if (base_path) {
+    base = ReadJsonFile(*base_path);
+    if (!base.is_object())
+      throw InputError(base_path->string(), "", "a scenario (a JSON object)",
+                       DescribeJsonValue(base));
+    if (base.contains("route") && base["route"].is_object() && base["route"].contains("file") &&
+        base["route"]["file"].is_string()) {
+      const std::filesystem::path f = base["route"]["file"].get<std::string>();
+      if (f.is_relative() && !f.empty())
+        base["route"]["file"] = (base_path->parent_path() / f).lexically_normal().string();
+    }
+  }
+  return ParseRouteSet(ReadTextFile(routes), routes.string(), base);
+}
+
+Shard ParseShard(const std::string& text) {
+  const auto bad = [&] {
+    return InputError("--shard", "", "I/N with integers 0 <= I < N", fmt::format("\"{}\"", text));
+  };
+  const auto slash = text.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 == text.size()) throw bad();
+  const auto digits = [](const std::string& s) {
+    return !s.empty() && s.size() <= 9 &&
+           std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  };
+  const std::string i = text.substr(0, slash), n = text.substr(slash + 1);
+  if (!digits(i) || !digits(n)) throw bad();
+  Shard s{std::stoul(i), std::stoul(n)};
+  if (s.count == 0 || s.index >= s.count) throw bad();
+  return s;
+}
+
+}  // namespace acsroute
