@@ -80,6 +80,7 @@ foreach(layer IN LISTS ACSROUTE_LAYERS)
   set(_below ${target})
 endforeach()
 target_link_libraries(acsroute_math INTERFACE Eigen3::Eigen)
+target_link_libraries(acsroute_math INTERFACE fmt::fmt)
 target_link_libraries(acsroute_models PUBLIC fmt::fmt)
 # Ipopt's and NLopt's headers stay inside src/analysis/tuning*.cpp.
 target_link_libraries(acsroute_analysis PRIVATE NLopt::nlopt PkgConfig::IPOPT)

@@ -109,11 +109,8 @@ std::string Where(const EarthModel& earth, double t, const Eigen::Vector3d& p_Eo
 }  // namespace
 
 void FeasibilityOptions::Validate() const {
-  if (!(std::isfinite(sample_interval) && sample_interval > 0))
-    throw std::invalid_argument(
-        fmt::format("check sample interval = {}: must be > 0 s", sample_interval));
-  if (!(std::isfinite(step) && step > 0))
-    throw std::invalid_argument(fmt::format("check step = {}: must be > 0 s", step));
+  CheckInRange("check.sample_interval_s", sample_interval, kSampleIntervalRange);
+  CheckInRange("check.step_s", step, kStepRange);
 }
 
 double OmegaMax(const Eigen::Matrix3d& J, double max_torque) {

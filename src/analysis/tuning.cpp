@@ -124,29 +124,27 @@ ImagingSensitivity ComputeImagingSensitivity(const EarthModel& earth, const Came
 
 // ------------------------------------------------------------------------------------------------
 void TuningOptions::Validate() const {
-  auto positive = [](double v, const char* name) {
-    if (!(v > 0) || !std::isfinite(v))
-      throw std::invalid_argument(fmt::format("tuning.{} = {}: must be > 0", name, v));
-  };
-  positive(safety_factor, "safety_factor");
-  positive(bandwidth_fraction, "bandwidth_fraction");
-  positive(zeta_min, "zeta_min");
-  positive(zeta_max, "zeta_max");
-  positive(k_a_min, "k_a_min_Nm");
-  positive(k_a_max, "k_a_max_Nm");
-  positive(k_omega_min, "k_omega_min_Nms");
-  positive(k_omega_max, "k_omega_max_Nms");
-  positive(agreement_tol, "agreement_tol");
-  positive(sensitivity_interval, "sensitivity_interval_s");
-  if (safety_factor < 1)
+  CheckInRange("tuning.safety_factor", safety_factor, kSafetyFactorRange);
+  CheckInRange("tuning.bandwidth_fraction", bandwidth_fraction, kBandwidthFractionRange);
+  CheckInRange("tuning.zeta_min", zeta_min, kZetaRange);
+  CheckInRange("tuning.zeta_max", zeta_max, kZetaRange);
+  CheckInRange("tuning.k_a_min_Nm", k_a_min, kGainBoundRange);
+  CheckInRange("tuning.k_a_max_Nm", k_a_max, kGainBoundRange);
+  CheckInRange("tuning.k_omega_min_Nms", k_omega_min, kGainBoundRange);
+  CheckInRange("tuning.k_omega_max_Nms", k_omega_max, kGainBoundRange);
+  CheckInRange("tuning.agreement_tol", agreement_tol, kAgreementTolRange);
+  CheckInRange("tuning.sensitivity_interval_s", sensitivity_interval, kSensitivityIntervalRange);
+  // The cross-field rules, worded as the scenario loader words them.
+  if (zeta_max < zeta_min)
     throw std::invalid_argument(
-        fmt::format("tuning.safety_factor = {}: must be >= 1", safety_factor));
-  if (zeta_min > zeta_max)
+        fmt::format("tuning.zeta_max = {}: expected a value >= zeta_min = {}", zeta_max, zeta_min));
+  if (k_a_max <= k_a_min)
+    throw std::invalid_argument(fmt::format(
+        "tuning.k_a_max_Nm = {}: expected a value > k_a_min_Nm = {}", k_a_max, k_a_min));
+  if (k_omega_max <= k_omega_min)
     throw std::invalid_argument(
-        fmt::format("tuning.zeta_min = {} exceeds zeta_max = {}", zeta_min, zeta_max));
-  if (k_a_min >= k_a_max) throw std::invalid_argument("tuning.k_a_min_Nm must be below k_a_max_Nm");
-  if (k_omega_min >= k_omega_max)
-    throw std::invalid_argument("tuning.k_omega_min_Nms must be below k_omega_max_Nms");
+        fmt::format("tuning.k_omega_max_Nms = {}: expected a value > k_omega_min_Nms = {}",
+                    k_omega_max, k_omega_min));
   if (solver != "nlopt" && solver != "ipopt" && solver != "both")
     throw std::invalid_argument(
         fmt::format("tuning.solver = \"{}\": expected \"nlopt\", \"ipopt\" or \"both\"", solver));

@@ -67,20 +67,17 @@ std::string GeometryFailureName(GeometryFailureKind kind) {
 }
 
 void ReferenceOptions::Validate() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (!std::isfinite(t_start)) fail(fmt::format("imaging.start_s = {}: must be finite", t_start));
-  if (!std::isnan(duration) && !(std::isfinite(duration) && duration > 0.0))
-    fail(fmt::format("imaging.duration_s = {}: must be > 0", duration));
-  if (!(std::isfinite(sample_interval) && sample_interval > 0.0))
-    fail(fmt::format("imaging.sample_interval_s = {}: must be > 0", sample_interval));
-  if (!(std::isfinite(step) && step > 0.0 && step <= sample_interval * (1 + 1e-12)))
-    fail(fmt::format("imaging.step_s = {}: must be > 0 and <= sample_interval_s = {}", step,
-                     sample_interval));
-  if (!(max_off_nadir > 0.0 && max_off_nadir < M_PI / 2))
-    fail(fmt::format("limits.max_off_nadir_deg = {}: must be in (0, 90)",
-                     max_off_nadir * kRadToDeg));
-  if (!(min_sin_zeta > 0.0 && min_sin_zeta <= 1.0))
-    fail(fmt::format("limits.min_sin_zeta = {}: must be in (0, 1]", min_sin_zeta));
+  CheckInRange("imaging.start_s", t_start, kStartRange);
+  if (!std::isnan(duration)) CheckInRange("imaging.duration_s", duration, kDurationRange);
+  CheckInRange("imaging.sample_interval_s", sample_interval, kSampleIntervalRange);
+  CheckInRange("imaging.step_s", step, kStepRange);
+  if (step > sample_interval)
+    throw std::invalid_argument(
+        fmt::format("imaging.step_s = {}: expected a number > 0 and <= sample_interval_s = {}",
+                    step, sample_interval));
+  // The limit is kept in radians, its range (as the scenario writes it) in degrees.
+  CheckInRange("limits.max_off_nadir_deg", max_off_nadir * kRadToDeg, kMaxOffNadirDegRange);
+  CheckInRange("limits.min_sin_zeta", min_sin_zeta, kMinSinZetaRange);
 }
 
 ReferenceGenerator::ReferenceGenerator(const EarthModel& earth, const Orbit& orbit,

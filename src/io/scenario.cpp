@@ -3,21 +3,20 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <fstream>
-#include <functional>
-#include <limits>
 #include <optional>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "acsroute/analysis/tuning.hpp"
+#include "acsroute/guidance/guidance.hpp"
 #include "acsroute/io/geojson.hpp"
 #include "acsroute/io/input_error.hpp"
+#include "acsroute/io/json_reader.hpp"
+#include "acsroute/models/controller.hpp"
+#include "acsroute/simulation/simulation.hpp"
 
 namespace acsroute {
 
@@ -26,338 +25,9 @@ using nlohmann::json;
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// ---------------------------------------------------------------------------------------------
-// JSON text: syntax errors with line/column, duplicate keys.
-
-// Line and column (1-based) of the byte at index `pos` of `text`. The column counts UTF-8 code
-// points, as editors do, not bytes.
-std::pair<std::size_t, std::size_t> LineColumn(const std::string& text, std::size_t pos) {
-  pos = std::min(pos, text.size());
-  std::size_t line = 1, column = 1;
-  // A UTF-8 byte-order mark (which the parser skips) is not a column.
-  const std::size_t first = text.rfind("\xEF\xBB\xBF", 0) == 0 ? std::min<std::size_t>(3, pos) : 0;
-  for (std::size_t i = first; i < pos; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c == '\n') {
-      ++line;
-      column = 1;
-    } else if ((c & 0xC0) != 0x80) {  // not a UTF-8 continuation byte
-      ++column;
-    }
-  }
-  return {line, column};
-}
-
-// nlohmann's message without its "[json.exception.parse_error.101] parse error at line L,
-// column C: " prefix (we print our own position).
-std::string ParseErrorDetail(const std::string& what) {
-  std::string s = what;
-  if (const auto bracket = s.find("] "); s.rfind("[json.exception.", 0) == 0 && bracket != s.npos)
-    s = s.substr(bracket + 2);
-  if (s.rfind("parse error", 0) == 0) {
-    if (const auto colon = s.find(": "); colon != s.npos) s = s.substr(colon + 2);
-  }
-  return s;
-}
-
-// Tracks where the parser is (for the path in a duplicate-key message) and the keys seen in
-// every open object.
-class DuplicateKeyCheck {
- public:
-  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
-
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        stack_.emplace_back().is_array = false;
-        break;
-      case json::parse_event_t::array_start:
-        stack_.emplace_back().is_array = true;
-        break;
-      case json::parse_event_t::key: {
-        Frame& top = stack_.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second)
-          throw InputError::Detail(file_, PathOfTop(), fmt::format("duplicate key '{}'", top.key));
-        break;
-      }
-      case json::parse_event_t::value:
-        ChildDone();
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        stack_.pop_back();
-        ChildDone();
-        break;
-    }
-    return true;
-  }
-
- private:
-  struct Frame {
-    bool is_array = false;
-    std::size_t index = 0;  // arrays: index of the element being read
-    std::string key;        // objects: key of the member being read
-    std::set<std::string> keys;
-  };
-
-  void ChildDone() {
-    if (!stack_.empty() && stack_.back().is_array) ++stack_.back().index;
-  }
-  // JSON path of the innermost open container.
-  std::string PathOfTop() const {
-    std::string path;
-    for (std::size_t i = 0; i + 1 < stack_.size(); ++i) {
-      const Frame& f = stack_[i];
-      if (f.is_array)
-        path += fmt::format("[{}]", f.index);
-      else
-        path += (path.empty() ? "" : ".") + f.key;
-    }
-    return path;
-  }
-
-  const std::string& file_;
-  std::vector<Frame> stack_;
-};
-
-// ---------------------------------------------------------------------------------------------
-// Typed access to a validated section.
-
-std::string Join(const std::string& path, std::string_view key) {
-  return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-std::string Index(const std::string& path, std::size_t i) { return fmt::format("{}[{}]", path, i); }
-
+// A number as the messages print it (shortest round-trip form).
 std::string Num(double v) { return fmt::format("{}", v); }
-
-// Optimal string alignment distance (Levenshtein plus adjacent transpositions), case-folded.
-std::size_t EditDistance(std::string_view a, std::string_view b) {
-  auto lower = [](char c) {
-    return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  };
-  const std::size_t n = a.size(), m = b.size();
-  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= n; ++i) {
-    for (std::size_t j = 1; j <= m; ++j) {
-      const std::size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
-          lower(a[i - 2]) == lower(b[j - 1]))
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[n][m];
-}
-
-// The candidate closest to `word`, if it is close enough to be a plausible typo.
-std::optional<std::string> ClosestMatch(std::string_view word,
-                                        const std::vector<std::string>& candidates) {
-  std::optional<std::string> best;
-  std::size_t best_d = std::numeric_limits<std::size_t>::max();
-  for (const auto& c : candidates) {
-    const std::size_t d = EditDistance(word, c);
-    if (d < best_d) best_d = d, best = c;
-  }
-  if (best && best_d <= std::max<std::size_t>(2, word.size() / 3)) return best;
-  return std::nullopt;
-}
-
-std::string JoinQuoted(const std::vector<std::string>& items, std::string_view quote) {
-  std::string s;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i > 0) s += ", ";
-    s += fmt::format("{}{}{}", quote, items[i], quote);
-  }
-  return s;
-}
-
-// A set of admissible values for a number, printed as in "expected a number > 0".
-struct Range {
-  double lo = -kInf, hi = kInf;
-  bool lo_closed = true, hi_closed = true;
-
-  static Range Any() { return {}; }
-  static Range Above(double lo) { return {lo, kInf, false, true}; }
-  static Range AtLeast(double lo) { return {lo, kInf, true, true}; }
-  static Range Closed(double lo, double hi) { return {lo, hi, true, true}; }
-  static Range Open(double lo, double hi) { return {lo, hi, false, false}; }
-  static Range ClosedOpen(double lo, double hi) { return {lo, hi, true, false}; }
-  static Range OpenClosed(double lo, double hi) { return {lo, hi, false, true}; }
-
-  bool Contains(double v) const {
-    return (lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi);
-  }
-  std::string Describe() const {
-    if (lo == -kInf && hi == kInf) return "a number";
-    if (hi == kInf) return fmt::format("a number {} {}", lo_closed ? ">=" : ">", Num(lo));
-    if (lo == -kInf) return fmt::format("a number {} {}", hi_closed ? "<=" : "<", Num(hi));
-    return fmt::format("a number in {}{}, {}{}", lo_closed ? "[" : "(", Num(lo), Num(hi),
-                       hi_closed ? "]" : ")");
-  }
-};
-
-// Reads one JSON number at `path`: type, finiteness, range.
-double ReadNumber(const json& v, const std::string& file, const std::string& path,
-                  const Range& range) {
-  if (!v.is_number()) throw InputError(file, path, "a number", DescribeJsonValue(v));
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) throw InputError(file, path, "a finite number", Num(x));
-  if (!range.Contains(x)) throw InputError(file, path, range.Describe(), Num(x));
-  return x;
-}
-
-// Reads an array of exactly n finite numbers.
-std::vector<double> ReadNumbers(const json& v, const std::string& file, const std::string& path,
-                                std::size_t n, std::string_view what) {
-  const std::string expected = fmt::format("{} (an array of {} numbers)", what, n);
-  if (!v.is_array()) throw InputError(file, path, expected, DescribeJsonValue(v));
-  if (v.size() != n)
-    throw InputError(file, path, expected, fmt::format("an array of {} elements", v.size()));
-  std::vector<double> out;
-  for (std::size_t i = 0; i < n; ++i)
-    out.push_back(ReadNumber(v[i], file, Index(path, i), Range::Any()));
-  return out;
-}
-
-// A 3x3 matrix written as three rows of three numbers.
-Eigen::Matrix3d ReadMatrix3(const json& v, const std::string& file, const std::string& path) {
-  const std::string expected = "a 3x3 matrix (an array of 3 rows of 3 numbers)";
-  if (!v.is_array()) throw InputError(file, path, expected, DescribeJsonValue(v));
-  if (v.size() != 3)
-    throw InputError(file, path, expected, fmt::format("an array of {} elements", v.size()));
-  Eigen::Matrix3d m;
-  for (int i = 0; i < 3; ++i) {
-    const auto row = ReadNumbers(v[i], file, Index(path, i), 3, "a matrix row");
-    for (int j = 0; j < 3; ++j) m(i, j) = row[j];
-  }
-  return m;
-}
-
-// One JSON object of the scenario with its path; every accessor names the key in its errors.
-class Section {
- public:
-  Section(const json& j, std::string path, const std::string& file)
-      : j_(j), path_(std::move(path)), file_(file) {
-    if (!j_.is_object()) throw InputError(file_, path_, "an object", DescribeJsonValue(j_));
-  }
-
-  const std::string& path() const { return path_; }
-  std::string PathOf(std::string_view key) const { return Join(path_, key); }
-  const std::string& file() const { return file_; }
-
-  /// Rejects any key not in `allowed` (with a did-you-mean suggestion).
-  void AllowOnly(const std::vector<std::string>& allowed) const {
-    for (const auto& [key, value] : j_.items()) {
-      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      if (const auto guess = ClosestMatch(key, allowed))
-        throw InputError::Detail(file_, path_,
-                                 fmt::format("unknown key '{}' (did you mean '{}'?)", key, *guess));
-      throw InputError::Detail(
-          file_, path_,
-          fmt::format("unknown key '{}' (valid keys: {})", key, JoinQuoted(allowed, "'")));
-    }
-  }
-  /// After AllowOnly with the union of all variants: rejects keys of other variants, saying
-  /// which variant is in force (`context`, e.g. "\"type\": \"circular\"").
-  void AllowOnlyFor(const std::vector<std::string>& allowed, std::string_view context) const {
-    for (const auto& [key, value] : j_.items()) {
-      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      throw InputError::Detail(file_, path_,
-                               fmt::format("key '{}' does not apply to {} (valid keys: {})", key,
-                                           context, JoinQuoted(allowed, "'")));
-    }
-  }
-
-  bool Has(std::string_view key) const { return j_.contains(key); }
-  const json& Get(std::string_view key) const {
-    if (!Has(key))
-      throw InputError(file_, path_, fmt::format("key '{}' (required)", key), "nothing");
-    return j_.at(key);
-  }
-
-  double Number(std::string_view key, const Range& range) const {
-    return ReadNumber(Get(key), file_, PathOf(key), range);
-  }
-  double Number(std::string_view key, const Range& range, double fallback) const {
-    return Has(key) ? Number(key, range) : fallback;
-  }
-  std::optional<double> OptionalNumber(std::string_view key, const Range& range) const {
-    if (!Has(key)) return std::nullopt;
-    return Number(key, range);
-  }
-  double Degrees(std::string_view key, const Range& range_deg) const {
-    return Number(key, range_deg) * kDeg;
-  }
-  double Degrees(std::string_view key, const Range& range_deg, double fallback_deg) const {
-    return Number(key, range_deg, fallback_deg) * kDeg;
-  }
-
-  bool Bool(std::string_view key, bool fallback) const {
-    if (!Has(key)) return fallback;
-    const json& v = Get(key);
-    if (!v.is_boolean())
-      throw InputError(file_, PathOf(key), "true or false", DescribeJsonValue(v));
-    return v.get<bool>();
-  }
-
-  std::string String(std::string_view key) const {
-    const json& v = Get(key);
-    if (!v.is_string()) throw InputError(file_, PathOf(key), "a string", DescribeJsonValue(v));
-    return v.get<std::string>();
-  }
-  std::string String(std::string_view key, const std::string& fallback) const {
-    return Has(key) ? String(key) : fallback;
-  }
-  /// One of `choices`; required when `fallback` is empty.
-  std::string Choice(std::string_view key, const std::vector<std::string>& choices,
-                     const std::optional<std::string>& fallback = std::nullopt) const {
-    if (!Has(key) && fallback) return *fallback;
-    const std::string s = String(key);
-    if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
-    std::string found = fmt::format("\"{}\"", s);
-    if (const auto guess = ClosestMatch(s, choices))
-      found += fmt::format(" (did you mean \"{}\"?)", *guess);
-    throw InputError(file_, PathOf(key), fmt::format("one of {}", JoinQuoted(choices, "\"")),
-                     found);
-  }
-
-  Section Child(std::string_view key) const { return Section(Get(key), PathOf(key), file_); }
-  std::optional<Section> OptionalChild(std::string_view key) const {
-    if (!Has(key)) return std::nullopt;
-    return Child(key);
-  }
-
-  /// Exactly one of two alternative keys; returns the one present.
-  std::string ExactlyOne(const std::string& a, const std::string& b) const {
-    const bool ha = Has(a), hb = Has(b);
-    if (ha != hb) return ha ? a : b;
-    throw InputError(file_, path_, fmt::format("exactly one of '{}' and '{}'", a, b),
-                     ha ? "both" : "neither");
-  }
-  /// At most one of two alternative keys.
-  void AtMostOne(const std::string& a, const std::string& b) const {
-    if (Has(a) && Has(b))
-      throw InputError(file_, path_, fmt::format("at most one of '{}' and '{}'", a, b), "both");
-  }
-
-  InputError Error(std::string_view key, const std::string& expected,
-                   const std::string& found) const {
-    return InputError(file_, PathOf(key), expected, found);
-  }
-  InputError Detail(std::string_view key, const std::string& detail) const {
-    return InputError::Detail(file_, key.empty() ? path_ : PathOf(key), detail);
-  }
-
- private:
-  const json& j_;
-  std::string path_;
-  const std::string& file_;
-};
 
 // ---------------------------------------------------------------------------------------------
 // Sections.
@@ -539,10 +209,10 @@ LatLon ReadLatLon(const json& v, const std::string& file, const std::string& pat
   if (!Range::Closed(-90, 90).Contains(ll[0])) {
     std::string found = Num(ll[0]);
     if (std::abs(ll[1]) <= 90) found += " (points are [latitude, longitude], latitude first)";
-    throw InputError(file, Index(path, 0), "a latitude in [-90, 90]", found);
+    throw InputError(file, JsonPathIndex(path, 0), "a latitude in [-90, 90]", found);
   }
   if (!Range::Closed(-180, 180).Contains(ll[1]))
-    throw InputError(file, Index(path, 1), "a longitude in [-180, 180]", Num(ll[1]));
+    throw InputError(file, JsonPathIndex(path, 1), "a longitude in [-180, 180]", Num(ll[1]));
   return {ll[0] * kDeg, ll[1] * kDeg};
 }
 
@@ -594,7 +264,7 @@ std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
                        fmt::format("{}", pts.size()));
     std::vector<LatLon> w;
     for (std::size_t i = 0; i < pts.size(); ++i)
-      w.push_back(ReadLatLon(pts[i], s.file(), Index(path, i)));
+      w.push_back(ReadLatLon(pts[i], s.file(), JsonPathIndex(path, i)));
     try {
       return std::make_shared<SplineRoute>(ell, std::move(w));
     } catch (const std::invalid_argument& e) {
@@ -639,13 +309,13 @@ Imaging ParseImaging(const std::optional<Section>& s) {
   Imaging im;
   if (!s) return im;
   s->AllowOnly({"start_s", "duration_s", "sample_interval_s", "step_s"});
-  im.start = s->Number("start_s", Range::AtLeast(0), 0.0);
-  im.duration = s->OptionalNumber("duration_s", Range::Above(0)).value_or(NAN);
-  im.sample_interval = s->Number("sample_interval_s", Range::Above(0), 0.1);
+  im.start = s->Number("start_s", ReferenceOptions::kStartRange, 0.0);
+  im.duration = s->OptionalNumber("duration_s", ReferenceOptions::kDurationRange).value_or(NAN);
+  im.sample_interval = s->Number("sample_interval_s", ReferenceOptions::kSampleIntervalRange, 0.1);
   // Default step: 0.1 s, but never coarser than the sampling.
   im.step = std::min(0.1, im.sample_interval);
   if (s->Has("step_s")) {
-    im.step = s->Number("step_s", Range::Above(0));
+    im.step = s->Number("step_s", ReferenceOptions::kStepRange);
     if (im.step > im.sample_interval)
       throw s->Error(
           "step_s",
@@ -659,8 +329,9 @@ Limits ParseLimits(const std::optional<Section>& s) {
   Limits lim;
   if (!s) return lim;
   s->AllowOnly({"max_off_nadir_deg", "min_sin_zeta"});
-  lim.max_off_nadir = s->Degrees("max_off_nadir_deg", Range::Open(0, 90), 45.0);
-  lim.min_sin_zeta = s->Number("min_sin_zeta", Range::OpenClosed(0, 1), std::sqrt(3.0) / 2.0);
+  lim.max_off_nadir = s->Degrees("max_off_nadir_deg", ReferenceOptions::kMaxOffNadirDegRange, 45.0);
+  lim.min_sin_zeta =
+      s->Number("min_sin_zeta", ReferenceOptions::kMinSinZetaRange, std::sqrt(3.0) / 2.0);
   return lim;
 }
 
@@ -717,11 +388,11 @@ ControllerOptions ParseControl(const std::optional<Section>& s, bool* gains_give
     throw InputError(s->file(), s->path(), "both 'k_a_Nm' and 'k_omega_Nms' or neither",
                      s->Has("k_a_Nm") ? "only 'k_a_Nm'" : "only 'k_omega_Nms'");
   if (s->Has("k_a_Nm")) {
-    c.k_a = s->Number("k_a_Nm", Range::Above(0));
-    c.k_omega = s->Number("k_omega_Nms", Range::Above(0));
+    c.k_a = s->Number("k_a_Nm", ControllerOptions::kGainRange);
+    c.k_omega = s->Number("k_omega_Nms", ControllerOptions::kGainRange);
     *gains_given = true;
   }
-  c.rate = s->Number("rate_Hz", Range::Closed(0, 1e4), c.rate);
+  c.rate = s->Number("rate_Hz", ControllerOptions::kRateRange, c.rate);
   c.disturbances_known = s->Bool("disturbances_known", false);
   return c;
 }
@@ -740,9 +411,10 @@ SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels&
   o.integrator = s->Choice("integrator", {"rk4", "dormand_prince"}, std::string("rk4")) == "rk4"
                      ? Integrator::kRk4
                      : Integrator::kDormandPrince;
-  o.step = s->Number("step_s", Range::Closed(1e-6, 10), o.step);
-  o.rel_tol = s->Number("rel_tol", Range::Closed(1e-14, 1e-3), o.rel_tol);
-  o.output_interval = s->Number("output_interval_s", Range::Closed(1e-3, 3600), o.output_interval);
+  o.step = s->Number("step_s", SimulationOptions::kStepRange, o.step);
+  o.rel_tol = s->Number("rel_tol", SimulationOptions::kRelTolRange, o.rel_tol);
+  o.output_interval =
+      s->Number("output_interval_s", SimulationOptions::kOutputIntervalRange, o.output_interval);
   auto vec3 = [&](const std::string& key, double scale, Eigen::Vector3d* out) {
     if (!s->Has(key)) return;
     const auto v = ReadNumbers(s->Get(key), s->file(), s->PathOf(key), 3, "a vector [1, 2, 3]");
@@ -764,11 +436,12 @@ SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels&
                      DescribeJsonValue(rows));
     WheelAxes axes(3, static_cast<Eigen::Index>(rows.size()));
     for (std::size_t j = 0; j < rows.size(); ++j) {
-      const auto v =
-          ReadNumbers(rows[j], s->file(), Index(s->PathOf(key), j), 3, "a direction [x, y, z]");
+      const auto v = ReadNumbers(rows[j], s->file(), JsonPathIndex(s->PathOf(key), j), 3,
+                                 "a direction [x, y, z]");
       const Eigen::Vector3d a(v[0], v[1], v[2]);
       if (!(a.norm() > 0))
-        throw InputError(s->file(), Index(s->PathOf(key), j), "a non-zero direction", "[0, 0, 0]");
+        throw InputError(s->file(), JsonPathIndex(s->PathOf(key), j), "a non-zero direction",
+                         "[0, 0, 0]");
       axes.col(static_cast<Eigen::Index>(j)) = a.normalized();
     }
     *assembly = WheelAssembly::Custom(wheels, axes);
@@ -828,27 +501,27 @@ TuningOptions ParseTuning(const std::optional<Section>& s) {
   s->AllowOnly({"safety_factor", "bandwidth_fraction", "zeta_min", "zeta_max", "k_a_min_Nm",
                 "k_a_max_Nm", "k_omega_min_Nms", "k_omega_max_Nms", "agreement_tol",
                 "sensitivity_interval_s", "solver"});
-  o.safety_factor = s->Number("safety_factor", Range::Closed(1, 100), o.safety_factor);
+  o.safety_factor = s->Number("safety_factor", TuningOptions::kSafetyFactorRange, o.safety_factor);
   o.bandwidth_fraction =
-      s->Number("bandwidth_fraction", Range::Closed(1e-4, 0.5), o.bandwidth_fraction);
-  o.zeta_min = s->Number("zeta_min", Range::Closed(0.05, 20), o.zeta_min);
-  o.zeta_max = s->Number("zeta_max", Range::Closed(0.05, 20), o.zeta_max);
+      s->Number("bandwidth_fraction", TuningOptions::kBandwidthFractionRange, o.bandwidth_fraction);
+  o.zeta_min = s->Number("zeta_min", TuningOptions::kZetaRange, o.zeta_min);
+  o.zeta_max = s->Number("zeta_max", TuningOptions::kZetaRange, o.zeta_max);
   if (o.zeta_max < o.zeta_min)
     throw s->Error("zeta_max", fmt::format("a value >= zeta_min = {}", o.zeta_min),
                    Num(o.zeta_max));
-  o.k_a_min = s->Number("k_a_min_Nm", Range::Above(0), o.k_a_min);
-  o.k_a_max = s->Number("k_a_max_Nm", Range::Above(0), o.k_a_max);
+  o.k_a_min = s->Number("k_a_min_Nm", TuningOptions::kGainBoundRange, o.k_a_min);
+  o.k_a_max = s->Number("k_a_max_Nm", TuningOptions::kGainBoundRange, o.k_a_max);
   if (o.k_a_max <= o.k_a_min)
     throw s->Error("k_a_max_Nm", fmt::format("a value > k_a_min_Nm = {}", o.k_a_min),
                    Num(o.k_a_max));
-  o.k_omega_min = s->Number("k_omega_min_Nms", Range::Above(0), o.k_omega_min);
-  o.k_omega_max = s->Number("k_omega_max_Nms", Range::Above(0), o.k_omega_max);
+  o.k_omega_min = s->Number("k_omega_min_Nms", TuningOptions::kGainBoundRange, o.k_omega_min);
+  o.k_omega_max = s->Number("k_omega_max_Nms", TuningOptions::kGainBoundRange, o.k_omega_max);
   if (o.k_omega_max <= o.k_omega_min)
     throw s->Error("k_omega_max_Nms", fmt::format("a value > k_omega_min_Nms = {}", o.k_omega_min),
                    Num(o.k_omega_max));
-  o.agreement_tol = s->Number("agreement_tol", Range::Closed(1e-9, 1), o.agreement_tol);
-  o.sensitivity_interval =
-      s->Number("sensitivity_interval_s", Range::Closed(1e-3, 600), o.sensitivity_interval);
+  o.agreement_tol = s->Number("agreement_tol", TuningOptions::kAgreementTolRange, o.agreement_tol);
+  o.sensitivity_interval = s->Number(
+      "sensitivity_interval_s", TuningOptions::kSensitivityIntervalRange, o.sensitivity_interval);
   o.solver = s->Choice("solver", {"both", "nlopt", "ipopt"}, std::string("both"));
   return o;
 }
@@ -856,65 +529,6 @@ TuningOptions ParseTuning(const std::optional<Section>& s) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-
-std::string DescribeJsonValue(const json& v) {
-  switch (v.type()) {
-    case json::value_t::null:
-      return "null";
-    case json::value_t::boolean:
-      return fmt::format("a boolean {}", v.get<bool>() ? "true" : "false");
-    case json::value_t::string: {
-      // Long strings are cut so that the message stays one line.
-      const std::string d = v.dump();
-      if (d.size() <= 42) return fmt::format("a string {}", d);
-      return fmt::format("a string {}...\"", d.substr(0, 38));
-    }
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-      return fmt::format("a number {}", v.dump());
-    case json::value_t::number_float:
-      return fmt::format("a number {}", Num(v.get<double>()));
-    case json::value_t::array: {
-      if (v.empty()) return "an empty array";
-      const std::string d = v.dump();
-      if (d.size() <= 40) return fmt::format("an array {}", d);
-      return fmt::format("an array of {} elements", v.size());
-    }
-    case json::value_t::object:
-      return v.empty() ? "an empty object" : "an object";
-    case json::value_t::binary:
-    case json::value_t::discarded:
-      break;
-  }
-  return "an unsupported value";
-}
-
-json ParseJsonText(const std::string& text, const std::string& file) {
-  DuplicateKeyCheck check(file);
-  try {
-    return json::parse(text, std::ref(check));
-  } catch (const json::parse_error& e) {
-    // e.byte is the 1-based position of the last character read, the one that broke the syntax.
-    const std::size_t pos = e.byte == 0 ? 0 : e.byte - 1;
-    const auto [line, column] = LineColumn(text, pos);
-    throw InputError::Detail(file, "",
-                             fmt::format("invalid JSON at line {}, column {}: {}", line, column,
-                                         ParseErrorDetail(e.what())));
-  }
-}
-
-json ReadJsonFile(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError::Detail(file, "", "cannot open file (it is a directory)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError::Detail(file, "", "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError::Detail(file, "", "cannot read file");
-  return ParseJsonText(text.str(), file);
-}
 
 Scenario ParseScenario(const json& doc, const std::string& file,
                        const std::filesystem::path& base_dir) {

@@ -35,13 +35,9 @@ Eigen::Matrix3d R3(double a) {
 }  // namespace
 
 void SimulationOptions::Validate() const {
-  if (!(std::isfinite(step) && step > 0))
-    throw std::invalid_argument(fmt::format("simulation.step_s = {}: must be > 0", step));
-  if (!(std::isfinite(output_interval) && output_interval > 0))
-    throw std::invalid_argument(
-        fmt::format("simulation.output_interval_s = {}: must be > 0", output_interval));
-  if (!(rel_tol > 0 && rel_tol < 1))
-    throw std::invalid_argument(fmt::format("simulation.rel_tol = {}: must be in (0, 1)", rel_tol));
+  CheckInRange("simulation.step_s", step, kStepRange);
+  CheckInRange("simulation.rel_tol", rel_tol, kRelTolRange);
+  CheckInRange("simulation.output_interval_s", output_interval, kOutputIntervalRange);
   if (!initial_attitude_error.allFinite() || !initial_rate_error.allFinite() ||
       !extra_torque_B.allFinite())
     throw std::invalid_argument("simulation initial errors must be finite");

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "range_boundaries.hpp"
+
 namespace acsroute {
 namespace {
 
@@ -226,6 +228,31 @@ TEST(Feasibility, GeometryFailureMakesTheVerdictInfeasibleWithRealValues) {
   EXPECT_FALSE(off->passed);
   EXPECT_GT(off->value, 1.0);  // degrees, the real angle at the failing point
   EXPECT_EQ(off->worst_t, 0.0);
+}
+
+TEST(Feasibility, ValidateAcceptsExactlyTheDeclaredRanges) {
+  struct Option {
+    const char* name;
+    Range range;
+    double FeasibilityOptions::*field;
+  };
+  for (const Option& o :
+       {Option{"check.sample_interval_s", FeasibilityOptions::kSampleIntervalRange,
+               &FeasibilityOptions::sample_interval},
+        Option{"check.step_s", FeasibilityOptions::kStepRange, &FeasibilityOptions::step}}) {
+    for (const double v : test_support::BoundaryValues(o.range)) {
+      FeasibilityOptions fo;
+      fo.*o.field = v;
+      if (o.range.Contains(v)) {
+        EXPECT_NO_THROW(fo.Validate()) << o.name << " = " << v;
+      } else {
+        EXPECT_THROW(fo.Validate(), std::invalid_argument) << o.name << " = " << v;
+      }
+    }
+  }
+  FeasibilityOptions fo;
+  fo.sample_interval = 0;
+  EXPECT_EQ(test_support::ValidateError(fo), "check.sample_interval_s = 0: expected a number > 0");
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/models/earth.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
+#include "range_boundaries.hpp"
 
 namespace acsroute {
 namespace {
@@ -362,6 +363,39 @@ TEST(ScenarioTuning, SectionIsParsedAndValidated) {
   EXPECT_THROW(ParseScenario(doc, "t.json", kSrc + "/scenarios"), InputError);
   doc["tuning"] = {{"solver", "cplex"}};
   EXPECT_THROW(ParseScenario(doc, "t.json", kSrc + "/scenarios"), InputError);
+}
+
+// ------------------------------------------------------------------------------------------------
+TEST(ScenarioTuning, LoaderAndValidateRejectTheSameBoundaryValues) {
+  using O = TuningOptions;
+  test_support::ExpectLoaderAndValidateAgree<O>(
+      ReadJsonFile(kSrc + "/scenarios/paper-l1000.json"), kSrc + "/scenarios",
+      {{"tuning", "safety_factor", O::kSafetyFactorRange,
+        [](O& o, double v) { o.safety_factor = v; }},
+       {"tuning", "bandwidth_fraction", O::kBandwidthFractionRange,
+        [](O& o, double v) { o.bandwidth_fraction = v; }},
+       {"tuning", "zeta_min", O::kZetaRange, [](O& o, double v) { o.zeta_min = v; }},
+       {"tuning", "zeta_max", O::kZetaRange, [](O& o, double v) { o.zeta_max = v; }},
+       {"tuning", "k_a_min_Nm", O::kGainBoundRange, [](O& o, double v) { o.k_a_min = v; }},
+       {"tuning", "k_a_max_Nm", O::kGainBoundRange, [](O& o, double v) { o.k_a_max = v; }},
+       {"tuning", "k_omega_min_Nms", O::kGainBoundRange, [](O& o, double v) { o.k_omega_min = v; }},
+       {"tuning", "k_omega_max_Nms", O::kGainBoundRange, [](O& o, double v) { o.k_omega_max = v; }},
+       {"tuning", "agreement_tol", O::kAgreementTolRange,
+        [](O& o, double v) { o.agreement_tol = v; }},
+       {"tuning", "sensitivity_interval_s", O::kSensitivityIntervalRange,
+        [](O& o, double v) { o.sensitivity_interval = v; }}});
+}
+
+TEST(ScenarioTuning, ValidateNamesTheKeyAndTheRange) {
+  TuningOptions o;
+  o.safety_factor = 0.5;
+  EXPECT_EQ(test_support::ValidateError(o),
+            "tuning.safety_factor = 0.5: expected a number in [1, 100]");
+  o = TuningOptions{};
+  o.zeta_min = 2.0;
+  o.zeta_max = 1.0;
+  EXPECT_EQ(test_support::ValidateError(o),
+            "tuning.zeta_max = 1: expected a value >= zeta_min = 2");
 }
 
 }  // namespace

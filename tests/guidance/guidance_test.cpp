@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "range_boundaries.hpp"
+
 namespace acsroute {
 namespace {
 
@@ -323,11 +325,32 @@ TEST(Guidance, OptionsValidationNamesTheKey) {
     o.Validate();
     FAIL() << "expected an exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "imaging.step_s = 0.5: must be > 0 and <= sample_interval_s = 0.1");
+    EXPECT_STREQ(e.what(),
+                 "imaging.step_s = 0.5: expected a number > 0 and <= sample_interval_s = 0.1");
   }
   o = ReferenceOptions{};
   o.max_off_nadir = 95 * kDeg;
   EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+TEST(Guidance, LoaderAndValidateRejectTheSameBoundaryValues) {
+  using O = ReferenceOptions;
+  const std::string dir = std::string(ACSROUTE_SOURCE_DIR) + "/tests/data/scenario";
+  test_support::ExpectLoaderAndValidateAgree<O>(
+      ReadJsonFile(dir + "/paper.json"), dir,
+      {{"imaging", "start_s", O::kStartRange, [](O& o, double v) { o.t_start = v; }},
+       {"imaging", "duration_s", O::kDurationRange, [](O& o, double v) { o.duration = v; }},
+       // The loader's default step is min(0.1 s, sample_interval_s).
+       {"imaging", "sample_interval_s", O::kSampleIntervalRange,
+        [](O& o, double v) {
+          o.sample_interval = v;
+          o.step = std::min(o.step, v);
+        }},
+       {"imaging", "step_s", O::kStepRange, [](O& o, double v) { o.step = v; }},
+       {"limits", "max_off_nadir_deg", O::kMaxOffNadirDegRange,
+        [](O& o, double v) { o.max_off_nadir = v * M_PI / 180; }},
+       {"limits", "min_sin_zeta", O::kMinSinZetaRange,
+        [](O& o, double v) { o.min_sin_zeta = v; }}});
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "acsroute/analysis/feasibility.hpp"
 #include "acsroute/io/scenario.hpp"
+#include "range_boundaries.hpp"
 
 namespace acsroute {
 namespace {
@@ -300,6 +301,17 @@ TEST(Simulation, PyramidWheelCommandsEqualTheScreensPerWheelTorque) {
                        three.sc.mission.spacecraft, three.sc.mission.disturbances, fo);
   ASSERT_EQ(chk3.max_wheel_torque.size(), 3);
   EXPECT_GT(std::abs(chk3.max_wheel_torque.maxCoeff() - peak), 1e-3 * peak);
+}
+
+TEST(Simulation, LoaderAndValidateRejectTheSameBoundaryValues) {
+  using O = SimulationOptions;
+  const std::string dir = std::string(ACSROUTE_SOURCE_DIR) + "/tests/data/scenario";
+  test_support::ExpectLoaderAndValidateAgree<O>(
+      ReadJsonFile(dir + "/paper.json"), dir,
+      {{"simulation", "step_s", O::kStepRange, [](O& o, double v) { o.step = v; }},
+       {"simulation", "rel_tol", O::kRelTolRange, [](O& o, double v) { o.rel_tol = v; }},
+       {"simulation", "output_interval_s", O::kOutputIntervalRange,
+        [](O& o, double v) { o.output_interval = v; }}});
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "acsroute/guidance/guidance.hpp"
+#include "acsroute/math/range.hpp"
 #include "acsroute/models/disturbances.hpp"
 #include "acsroute/models/spacecraft.hpp"
 #include "acsroute/models/wheels.hpp"
@@ -37,10 +38,14 @@ struct Check {
 struct FeasibilityOptions {
   /// [s] spacing of the evaluation along the reference. The torque peaks are then refined by a
   /// golden-section search on the exact reference, so a coarse grid loses nothing at the peaks.
+  /// `check --sample-interval`.
   double sample_interval = 1.0;
+  static constexpr Range kSampleIntervalRange = Range::Above(0);
   /// [s] RK4 step of the p-equation: 1 s moves the imaged point by < 3 mm over the paper spans.
   double step = 1.0;
-  /// Throws std::invalid_argument naming the option.
+  static constexpr Range kStepRange = Range::Above(0);
+  /// Throws std::invalid_argument naming the option ("check.sample_interval_s = 0: expected a
+  /// number > 0"; the screen has no scenario section, the names follow the scenario's style).
   void Validate() const;
 };
 

@@ -23,6 +23,7 @@
 #include "acsroute/analysis/bounds.hpp"
 #include "acsroute/analysis/feasibility.hpp"
 #include "acsroute/guidance/guidance.hpp"
+#include "acsroute/math/range.hpp"
 #include "acsroute/models/controller.hpp"
 #include "acsroute/models/disturbances.hpp"
 #include "acsroute/models/mission.hpp"
@@ -61,25 +62,39 @@ ImagingSensitivity ComputeImagingSensitivity(const EarthModel& earth, const Came
                                              const ReferenceSample& r);
 
 /// Tuning options (scenario section "tuning", docs/scenario-format.md); documented defaults.
+/// Each number's admissible range is declared once beside it (k...Range); the scenario loader
+/// and Validate() both check exactly those.
 struct TuningOptions {
   /// Multiplies the disturbance envelope M_max,i (model uncertainty: the exponential
-  /// atmosphere alone is uncertain by a factor ~2 with solar activity).
+  /// atmosphere alone is uncertain by a factor ~2 with solar activity). "safety_factor".
   double safety_factor = 2.0;
+  static constexpr Range kSafetyFactorRange = Range::Closed(1, 100);
   /// w_n <= bandwidth_fraction * 2 pi f_control: the loop's natural frequency at most a tenth
   /// of the sampling frequency, where ZOH phase lag (w_n T / 2 = 18 deg) is still small.
+  /// "bandwidth_fraction".
   double bandwidth_fraction = 0.1;
+  static constexpr Range kBandwidthFractionRange = Range::Closed(1e-4, 0.5);
   double zeta_min = 0.5;  ///< damping range on every axis: overshoot <= 16% at zeta_min
   double zeta_max = 2.0;  ///< the fast pole <= 2 zeta_max w_n stays near the bandwidth
+  /// "zeta_min" and "zeta_max" (and zeta_min <= zeta_max).
+  static constexpr Range kZetaRange = Range::Closed(0.05, 20);
   double k_a_min = 1e-7, k_a_max = 1e2;          ///< [N m] search box
   double k_omega_min = 1e-7, k_omega_max = 1e2;  ///< [N m s] search box
+  /// "k_a_min_Nm", "k_a_max_Nm", "k_omega_min_Nms", "k_omega_max_Nms" (and min < max).
+  static constexpr Range kGainBoundRange = Range::Above(0);
   /// Agreement of the two solvers: |ln k_a - ln k_a'| and |ln k_w - ln k_w'| <= this.
+  /// "agreement_tol".
   double agreement_tol = 1e-3;
+  static constexpr Range kAgreementTolRange = Range::Closed(1e-9, 1);
   /// [s] spacing of the sensitivity samples along the reference (every k-th reference sample);
   /// the sensitivities change on the time scale of the geometry (minutes), so the maxima over a
-  /// 1 s grid are within ~1e-5 relative of the continuous ones.
+  /// 1 s grid are within ~1e-5 relative of the continuous ones. "sensitivity_interval_s".
   double sensitivity_interval = 1.0;
+  static constexpr Range kSensitivityIntervalRange = Range::Closed(1e-3, 600);
   std::string solver = "both";  ///< "nlopt", "ipopt" or "both"
-  void Validate() const;        ///< throws std::invalid_argument naming the field
+  /// Throws std::invalid_argument naming the scenario key: "tuning.safety_factor = 0.5:
+  /// expected a number in [1, 100]", "tuning.zeta_max = 1: expected a value >= zeta_min = 2".
+  void Validate() const;
 };
 
 /// Everything the constraints need, precomputed once from the reference and the screen.

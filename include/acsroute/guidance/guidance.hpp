@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "acsroute/math/range.hpp"
 #include "acsroute/models/earth.hpp"
 #include "acsroute/models/mission.hpp"
 #include "acsroute/models/orbit.hpp"
@@ -69,14 +70,25 @@ struct GeometryFailure {
 };
 
 /// Options of the synthesis; defaults are the documented scenario defaults.
+/// Each number's admissible range is declared once beside it (k...Range, in the scenario's
+/// unit); the scenario loader and Validate() both check exactly those.
 struct ReferenceOptions {
-  double t_start = 0.0;          ///< [s] imaging start, from the epoch
-  double duration = NAN;         ///< [s] imaging span; NaN: until the route's p_end
-  double sample_interval = 0.1;  ///< [s] output spacing (10 Hz)
-  double step = 0.1;             ///< [s] RK4 step for the p-equation (<= sample_interval)
-  double max_off_nadir = 45.0 * M_PI / 180.0;  ///< [rad]
-  double min_sin_zeta = std::sqrt(3.0) / 2.0;  ///< [-] the paper's example bound (sec. 3.5)
-  /// Throws std::invalid_argument naming the field if an option is out of range.
+  double t_start = 0.0;  ///< [s] imaging start, from the epoch; "imaging.start_s"
+  static constexpr Range kStartRange = Range::AtLeast(0);
+  double duration = NAN;  ///< [s] imaging span; NaN: until the route's p_end; "imaging.duration_s"
+  static constexpr Range kDurationRange = Range::Above(0);  ///< when not NaN
+  double sample_interval = 0.1;  ///< [s] output spacing (10 Hz); "imaging.sample_interval_s"
+  static constexpr Range kSampleIntervalRange = Range::Above(0);
+  /// [s] RK4 step for the p-equation (and <= sample_interval); "imaging.step_s"
+  double step = 0.1;
+  static constexpr Range kStepRange = Range::Above(0);
+  double max_off_nadir = 45.0 * M_PI / 180.0;  ///< [rad]; "limits.max_off_nadir_deg" in deg
+  static constexpr Range kMaxOffNadirDegRange = Range::Open(0, 90);  ///< [deg]
+  /// [-] the paper's example bound (sec. 3.5); "limits.min_sin_zeta"
+  double min_sin_zeta = std::sqrt(3.0) / 2.0;
+  static constexpr Range kMinSinZetaRange = Range::OpenClosed(0, 1);
+  /// Throws std::invalid_argument naming the scenario key if an option is out of range
+  /// ("imaging.step_s = 0.5: expected a number > 0 and <= sample_interval_s = 0.1").
   void Validate() const;
 };
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "acsroute/io/json_reader.hpp"  // ParseJsonText, ReadJsonFile, DescribeJsonValue
 #include "acsroute/pipeline/scenario.hpp"
 
 namespace acsroute {
@@ -24,18 +25,5 @@ Scenario LoadScenario(const std::filesystem::path& path);
 /// relative route files.
 Scenario ParseScenario(const nlohmann::json& doc, const std::string& file,
                        const std::filesystem::path& base_dir);
-
-/// Parses a JSON text, throwing InputError "FILE: invalid JSON at line L, column C: ..." on a
-/// syntax error. Shared by every reader of user JSON.
-nlohmann::json ParseJsonText(const std::string& text, const std::string& file);
-/// Reads a file and parses it (InputError if missing/unreadable: "FILE: cannot open file").
-/// Both readers also reject a key repeated within one object ("FILE: PATH: duplicate key 'k'"):
-/// plain JSON would silently keep the last one.
-nlohmann::json ReadJsonFile(const std::filesystem::path& path);
-
-/// Short phrase naming a JSON value for the "found ..." part of an InputError:
-/// `a string "6"`, `a number -6`, `a boolean true`, `null`, `an array [1,2]` (or
-/// `an array of N elements` when long), `an object`.
-std::string DescribeJsonValue(const nlohmann::json& value);
 
 }  // namespace acsroute

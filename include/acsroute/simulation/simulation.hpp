@@ -11,6 +11,7 @@
 #include <string>
 
 #include "acsroute/guidance/guidance.hpp"
+#include "acsroute/math/range.hpp"
 #include "acsroute/models/controller.hpp"
 #include "acsroute/models/disturbances.hpp"
 #include "acsroute/models/spacecraft.hpp"
@@ -24,10 +25,15 @@ struct SimulationOptions {
   Integrator integrator = Integrator::kRk4;
   /// [s] RK4 step (divides the control period). 0.05 s reproduces 0.005 s and Dormand-Prince at
   /// 1e-11 to 1e-10 relative on the paper scenario (docs/simulation.md); RunPipeline shortens it
-  /// for stiff designs (fastest closed-loop pole x step <= 0.2).
+  /// for stiff designs (fastest closed-loop pole x step <= 0.2). "simulation.step_s".
   double step = 0.05;
-  double rel_tol = 1e-10;        ///< Dormand-Prince relative tolerance (abs = rel_tol * 1e-2)
-  double output_interval = 0.1;  ///< [s] spacing of the outputs (summary maxima and CSV rows)
+  static constexpr Range kStepRange = Range::Closed(1e-6, 10);
+  /// Dormand-Prince relative tolerance (abs = rel_tol * 1e-2). "simulation.rel_tol".
+  double rel_tol = 1e-10;
+  static constexpr Range kRelTolRange = Range::Closed(1e-14, 1e-3);
+  /// [s] spacing of the outputs (summary maxima and CSV rows). "simulation.output_interval_s".
+  double output_interval = 0.1;
+  static constexpr Range kOutputIntervalRange = Range::Closed(1e-3, 3600);
   /// Initial attitude error, Euler angles 2-3-1 of F = R_CR (alpha1, alpha2, alpha3) [rad], and
   /// relative rate w_RC_C [rad/s]; zero: start aligned with zero relative rate (the paper's case).
   Eigen::Vector3d initial_attitude_error = Eigen::Vector3d::Zero();
@@ -36,6 +42,8 @@ struct SimulationOptions {
   /// [N m] an extra external torque, constant in B, unknown to the controller (what-if studies,
   /// and the steady-error test of M/(2 k_a)).
   Eigen::Vector3d extra_torque_B = Eigen::Vector3d::Zero();
+  /// Throws std::invalid_argument naming the scenario key unless every number is in its range
+  /// ("simulation.step_s = 0: expected a number in [1e-06, 10]") and the vectors are finite.
   void Validate() const;
 };
 
