@@ -84,13 +84,13 @@ void BM_FeasibilityReportHtml(benchmark::State& state) {
   r.check = acsroute::CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft,
                                        sc.mission.disturbances, acsroute::FeasibilityOptions{});
   r.control = sc.mission.control;
-  r.gains_source = "scenario";
+  r.gains_source = acsroute::GainsSource::kScenario;
   const acsroute::SimulationModel m{gen, r.reference, sc.mission.spacecraft,
                                     sc.mission.disturbances};
   r.simulation =
       acsroute::Simulate(m, sc.mission.control, sc.simulation,
                          [&](const acsroute::SimulationRow& row) { r.rows.push_back(row); });
-  r.verdict = r.check.feasible ? "feasible" : "infeasible";
+  r.verdict = r.check.feasible ? acsroute::Verdict::kFeasible : acsroute::Verdict::kInfeasible;
   std::size_t bytes = 0;
   for (auto _ : state) {
     const std::string html = acsroute::RenderHtml(acsroute::BuildFeasibilityReport(sc, r));

@@ -587,6 +587,9 @@ SolverResult SolveWithNlopt(const TuningProblem& pb) {
   out.max_violation = r.violation;
   out.iterations = r.evaluations;
   out.success = r.status > 0 && r.violation <= 1e-8;
+  out.termination = out.success    ? SolverTermination::kConverged
+                    : r.status > 0 ? SolverTermination::kNoFeasiblePoint
+                                   : SolverTermination::kSolverFailure;
   out.status = fmt::format("LN_COBYLA multistart: {}{}", NloptStatusText(r.status),
                            r.violation > 1e-8 ? " (no feasible point)" : "");
   out.time_s = Seconds(t0);
@@ -864,8 +867,12 @@ SolverResult SolveWithIpopt(const TuningProblem& pb) {
   out.max_violation = std::max(0.0, *std::max_element(c.begin(), c.end()));
   out.iterations = iterations;
   out.status = IpoptStatusText(status);
-  out.success = (status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT) &&
-                out.max_violation <= 1e-8;
+  const bool converged = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
+  out.success = converged && out.max_violation <= 1e-8;
+  out.termination = out.success ? SolverTermination::kConverged
+                    : converged || status == Ipopt::LOCAL_INFEASIBILITY
+                        ? SolverTermination::kNoFeasiblePoint
+                        : SolverTermination::kSolverFailure;
   out.time_s = Seconds(t0);
   return out;
 }
@@ -898,6 +905,32 @@ std::string Join(const std::vector<std::string>& v) {
 
 }  // namespace
 
+const char* SolverTerminationName(SolverTermination t) {
+  switch (t) {
+    case SolverTermination::kConverged:
+      return "converged";
+    case SolverTermination::kNoFeasiblePoint:
+      return "no_feasible_point";
+    case SolverTermination::kSolverFailure:
+      return "solver_failure";
+  }
+  return "solver_failure";  // unreachable: every enumerator is handled above
+}
+
+const char* TuneOutcomeName(TuneOutcome o) {
+  switch (o) {
+    case TuneOutcome::kTargetsMet:
+      return "targets_met";
+    case TuneOutcome::kFeedForwardExceedsTorque:
+      return "feed_forward_exceeds_torque";
+    case TuneOutcome::kHardConstraintsViolated:
+      return "hard_constraints_violated";
+    case TuneOutcome::kTargetsUnreachable:
+      return "targets_unreachable";
+  }
+  return "targets_unreachable";  // unreachable
+}
+
 TuningResult TuneGains(const TuningProblem& pb) {
   TuningResult res;
   // The torque budget cannot be met by any gains when the feed-forward alone exceeds it (the
@@ -915,6 +948,7 @@ TuningResult TuneGains(const TuningProblem& pb) {
     NloptRun both = RunNlopt(pb, 0, true);
     if (both.violation > 1e-8) both = RunNlopt(pb, 3, true);
     res.feasible = false;
+    res.outcome = TuneOutcome::kFeedForwardExceedsTorque;
     res.solvers_agree = true;
     res.agreement = "solvers not run: no gains can meet the torque budget";
     res.k_a = std::exp(both.x);
@@ -959,6 +993,7 @@ TuningResult TuneGains(const TuningProblem& pb) {
     res.agreement = fmt::format("single solver ({})", which);
   }
   if (best) {
+    res.outcome = TuneOutcome::kTargetsMet;
     res.k_a = best->k_a;
     res.k_omega = best->k_omega;
     res.binding = Binding(pb, res.k_a, res.k_omega, 0);
@@ -993,6 +1028,7 @@ TuningResult TuneGains(const TuningProblem& pb) {
     if (c[k] > c[worst]) worst = k;
   const std::vector<std::string> names = ConstraintNames(pb);
   res.binding = {names[worst]};
+  res.outcome = hard_ok ? TuneOutcome::kTargetsUnreachable : TuneOutcome::kHardConstraintsViolated;
   if (!hard_ok) {
     res.verdict = fmt::format(
         "no gains meet the hard constraints (torque budget, bandwidth, damping): the least "

@@ -84,12 +84,12 @@ CandidateEvaluator PipelineEvaluator(const PipelineOptions& pipeline_options,
       WriteMarkdownReport(doc, stem.string() + ".md");
     }
     BatchRow row;
-    row.verdict = r.verdict;
+    row.verdict = VerdictName(r.verdict);
     row.reasons = r.reasons;
     FillMargins(row, r.check.checks);
     // Gains only where they were used: a geometry failure stops before design and confirmation.
-    if (r.gains_source != "none" && (r.tuning || r.simulation)) {
-      row.gains_source = r.gains_source;
+    if (r.gains_source != GainsSource::kNone && (r.tuning || r.simulation)) {
+      row.gains_source = GainsSourceName(r.gains_source);
       row.k_a = r.control.k_a;
       row.k_omega = r.control.k_omega;
     }

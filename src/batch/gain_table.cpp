@@ -151,7 +151,7 @@ GainRow EvaluateCell(const Sweep& sw, std::size_t c, const Scenario& sc) {
   po.confirm = sw.confirm;
   const PipelineResult p = RunPipeline(sc, po);
   r.ok = true;
-  r.verdict = p.verdict;
+  r.verdict = VerdictName(p.verdict);
   if (!p.tuning) {
     r.error = p.reasons.empty() ? "no gain design" : p.reasons.front();
     return r;

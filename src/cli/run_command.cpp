@@ -53,7 +53,7 @@ int RunRun(const RunOptions& opt) {
     fmt::print("{}\n", PipelineResultJson(sc, r, true).dump(2));
   else
     fmt::print("{}{}", FeasibilityText(sc, r.check), TuneText(sc, r));
-  return r.verdict == "feasible" ? kOk : kInfeasible;
+  return r.verdict == Verdict::kFeasible ? kOk : kInfeasible;
 }
 
 }  // namespace acsroute::cli

@@ -28,7 +28,7 @@ int RunTune(const TuneOptions& opt) {
     fmt::print("{}\n", PipelineResultJson(sc, r, true).dump(2));
   else
     fmt::print("{}", TuneText(sc, r));
-  return r.verdict == "feasible" ? kOk : kInfeasible;
+  return r.verdict == Verdict::kFeasible ? kOk : kInfeasible;
 }
 
 }  // namespace acsroute::cli

@@ -58,6 +58,7 @@ json PredictionJson(const Prediction& p) {
 json TuningJson(const TuningResult& t, bool timing) {
   json j;
   j["feasible"] = t.feasible;
+  j["outcome"] = TuneOutcomeName(t.outcome);
   j["k_a_Nm"] = Num(t.k_a);
   j["k_omega_Nms"] = Num(t.k_omega);
   j["binding_constraint"] = t.binding.empty() ? "" : t.binding.front();
@@ -66,6 +67,7 @@ json TuningJson(const TuningResult& t, bool timing) {
   for (const SolverResult& r : t.solvers) {
     json o = {{"solver", r.solver},
               {"success", r.success},
+              {"termination", SolverTerminationName(r.termination)},
               {"k_a_Nm", Num(r.k_a)},
               {"k_omega_Nms", Num(r.k_omega)},
               {"objective", Num(r.objective)},
@@ -94,10 +96,10 @@ json TuningJson(const TuningResult& t, bool timing) {
 json PipelineResultJson(const Scenario& sc, const PipelineResult& r, bool timing) {
   json j;
   j["scenario"] = sc.name;
-  j["verdict"] = r.verdict;
-  j["feasible"] = r.verdict == "feasible";
+  j["verdict"] = VerdictName(r.verdict);
+  j["feasible"] = r.verdict == Verdict::kFeasible;
   j["reasons"] = r.reasons;
-  j["gains_source"] = r.gains_source;
+  j["gains_source"] = GainsSourceName(r.gains_source);
   j["k_a_Nm"] = Num(r.control.k_a);
   j["k_omega_Nms"] = Num(r.control.k_omega);
   j["tuning"] = r.tuning ? TuningJson(*r.tuning, timing) : json(nullptr);
@@ -150,7 +152,7 @@ json PipelineResultJson(const Scenario& sc, const PipelineResult& r, bool timing
 }
 
 std::string TuneText(const Scenario& sc, const PipelineResult& r) {
-  std::string out = fmt::format("scenario {}: {}\n", sc.name, r.verdict);
+  std::string out = fmt::format("scenario {}: {}\n", sc.name, VerdictName(r.verdict));
   if (r.tuning) {
     const TuningResult& t = *r.tuning;
     out += fmt::format("gains: k_a = {:.5g} N m, k_omega = {:.5g} N m s ({})\n", t.k_a, t.k_omega,
@@ -163,8 +165,8 @@ std::string TuneText(const Scenario& sc, const PipelineResult& r) {
           1e3 * s.time_s, s.status);
     out += fmt::format("  {}\n", t.agreement);
   } else {
-    out += fmt::format("gains ({}): k_a = {:.5g} N m, k_omega = {:.5g} N m s\n", r.gains_source,
-                       r.control.k_a, r.control.k_omega);
+    out += fmt::format("gains ({}): k_a = {:.5g} N m, k_omega = {:.5g} N m s\n",
+                       GainsSourceName(r.gains_source), r.control.k_a, r.control.k_omega);
   }
   if (r.predicted) {
     const Prediction& p = *r.predicted;

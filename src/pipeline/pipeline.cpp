@@ -40,6 +40,30 @@ std::string ModelGap(const Scenario& sc, const SimulationSummary& s) {
 
 }  // namespace
 
+const char* VerdictName(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kFeasible:
+      return "feasible";
+    case Verdict::kInfeasible:
+      return "infeasible";
+    case Verdict::kGeometry:
+      return "geometry";
+  }
+  return "infeasible";  // unreachable: every enumerator is handled above
+}
+
+const char* GainsSourceName(GainsSource source) {
+  switch (source) {
+    case GainsSource::kNone:
+      return "none";
+    case GainsSource::kScenario:
+      return "scenario";
+    case GainsSource::kTuned:
+      return "tuned";
+  }
+  return "none";  // unreachable
+}
+
 PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
   PipelineResult res;
   const ReferenceGenerator gen = sc.reference_generator();
@@ -51,9 +75,9 @@ PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
                                sc.mission.disturbances, FeasibilityOptions{});
   res.timing_check_s = Seconds(t0);
   res.control = sc.mission.control;
-  res.gains_source = sc.mission.control_gains_given ? "scenario" : "none";
+  res.gains_source = sc.mission.control_gains_given ? GainsSource::kScenario : GainsSource::kNone;
   if (res.reference.failure) {
-    res.verdict = "geometry";
+    res.verdict = Verdict::kGeometry;
     res.reasons.push_back(res.reference.failure->message);
     return res;
   }
@@ -78,7 +102,7 @@ PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
     res.tuning = TuneGains(*problem);
     res.control.k_a = res.tuning->k_a;
     res.control.k_omega = res.tuning->k_omega;
-    res.gains_source = "tuned";
+    res.gains_source = GainsSource::kTuned;
     predicted = res.tuning->predicted;
     if (!res.tuning->feasible) res.reasons.push_back(res.tuning->verdict);
   } else if (problem && sc.mission.control_gains_given) {
@@ -88,7 +112,7 @@ PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
   res.problem = problem;
   res.timing_tune_s = Seconds(t0);
 
-  if (opt.confirm && res.gains_source != "none") {
+  if (opt.confirm && res.gains_source != GainsSource::kNone) {
     t0 = std::chrono::steady_clock::now();
     const SimulationModel model{gen, res.reference, sc.mission.spacecraft, sc.mission.disturbances};
     // RK4 accuracy on the designed loop: the fastest pole of J a'' + k_w a' + 2 k_a a = 0,
@@ -139,7 +163,7 @@ PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
                         dv, sc.mission.targets.max_image_velocity_error));
     }
   }
-  res.verdict = res.reasons.empty() ? "feasible" : "infeasible";
+  res.verdict = res.reasons.empty() ? Verdict::kFeasible : Verdict::kInfeasible;
   return res;
 }
 

@@ -125,15 +125,15 @@ std::string QuantityLabel(const std::string& q) {
 
 // ---- sections ----------------------------------------------------------------------------
 
-struct Verdict {
+struct VerdictBox {
   std::string text;
   ReportStatus status = ReportStatus::kNone;
   std::vector<std::string> warnings;  // amber call-outs; they turn a feasible verdict amber
   std::vector<std::string> notes;     // plain sentences
 };
 
-Verdict MakeVerdict(const Scenario& sc, const PipelineResult& r) {
-  Verdict v;
+VerdictBox MakeVerdict(const Scenario& sc, const PipelineResult& r) {
+  VerdictBox v;
   for (const Check& c : r.check.checks)
     if (!c.hard && !c.passed)
       v.warnings.push_back(fmt::format(
@@ -156,34 +156,34 @@ Verdict MakeVerdict(const Scenario& sc, const PipelineResult& r) {
         Q(sc.mission.targets.max_displacement, "m"),
         Q(sc.mission.targets.max_image_velocity_error, "m/s")));
 
-  if (r.verdict == "geometry") {
-    v.status = ReportStatus::kFail;
-    v.text = "Not imageable: the reference motion cannot be built";
-    if (r.check.geometry_failure) v.text += " - " + r.check.geometry_failure->message;
-    v.text += ".";
-  } else if (r.verdict == "infeasible") {
-    v.status = ReportStatus::kFail;
-    v.text = "Infeasible";
-    if (!r.reasons.empty()) v.text += ": " + Join(r.reasons, " ");
-    if (v.text.back() != '.') v.text += ".";
-  } else if (r.verdict == "feasible") {
-    v.status = v.warnings.empty() ? ReportStatus::kOk : ReportStatus::kWarn;
-    v.text = r.simulation
-                 ? "Feasible: every hard check passes and the closed-loop simulation meets "
-                   "the pointing and blur targets."
-                 : "Feasible: every hard check passes (no closed-loop confirmation run).";
-    if (!v.warnings.empty())
-      v.text +=
-          fmt::format(" {} warning{} below.", v.warnings.size(), v.warnings.size() == 1 ? "" : "s");
-  } else {
-    v.status = ReportStatus::kWarn;
-    v.text =
-        "Verdict not available (" + (r.verdict.empty() ? std::string("empty") : r.verdict) + ").";
+  switch (r.verdict) {
+    case Verdict::kGeometry:
+      v.status = ReportStatus::kFail;
+      v.text = "Not imageable: the reference motion cannot be built";
+      if (r.check.geometry_failure) v.text += " - " + r.check.geometry_failure->message;
+      v.text += ".";
+      break;
+    case Verdict::kInfeasible:
+      v.status = ReportStatus::kFail;
+      v.text = "Infeasible";
+      if (!r.reasons.empty()) v.text += ": " + Join(r.reasons, " ");
+      if (v.text.back() != '.') v.text += ".";
+      break;
+    case Verdict::kFeasible:
+      v.status = v.warnings.empty() ? ReportStatus::kOk : ReportStatus::kWarn;
+      v.text = r.simulation
+                   ? "Feasible: every hard check passes and the closed-loop simulation meets "
+                     "the pointing and blur targets."
+                   : "Feasible: every hard check passes (no closed-loop confirmation run).";
+      if (!v.warnings.empty())
+        v.text += fmt::format(" {} warning{} below.", v.warnings.size(),
+                              v.warnings.size() == 1 ? "" : "s");
+      break;
   }
   return v;
 }
 
-ReportSection SummarySection(const Scenario& sc, const PipelineResult& r, const Verdict& v) {
+ReportSection SummarySection(const Scenario& sc, const PipelineResult& r, const VerdictBox& v) {
   ReportSection s{"summary", "Summary", {}};
   // The verdict itself heads the document; the summary adds what qualifies it.
   for (const std::string& w : v.warnings)
@@ -235,9 +235,9 @@ ReportSection SummarySection(const Scenario& sc, const PipelineResult& r, const 
   kv.items.push_back({"max reference rate |w_IR|", Q(ref.max_reference_rate, "rad/s")});
   kv.items.push_back({"range to the target", fmt::format("{} .. {}", Q(ref.min_range / 1000, "km"),
                                                          Q(ref.max_range / 1000, "km"))});
-  kv.items.push_back({"gains", fmt::format("k_a = {}, k_omega = {} ({})", Q(r.control.k_a, "N m"),
-                                           Q(r.control.k_omega, "N m s"),
-                                           r.gains_source.empty() ? "-" : r.gains_source)});
+  kv.items.push_back(
+      {"gains", fmt::format("k_a = {}, k_omega = {} ({})", Q(r.control.k_a, "N m"),
+                            Q(r.control.k_omega, "N m s"), GainsSourceName(r.gains_source))});
   if (r.simulation) {
     kv.items.push_back({"simulated max displacement", Q(r.simulation->max_displacement, "m")});
     kv.items.push_back(
@@ -388,9 +388,9 @@ ReportSection GainsSection(const Scenario& sc, const PipelineResult& r) {
         fmt::format("Gains designed by the tuner (gains source: {}): the softest k_a, k_omega "
                     "whose predicted worst-case errors meet the targets within the hard "
                     "constraints (wheel torque, bandwidth, damping). {}",
-                    r.gains_source.empty() ? "tuned" : r.gains_source, r.tuning->verdict),
+                    GainsSourceName(r.gains_source), r.tuning->verdict),
         r.tuning->feasible ? ReportStatus::kNone : ReportStatus::kFail});
-  else if (r.gains_source == "none")
+  else if (r.gains_source == GainsSource::kNone)
     s.blocks.push_back(ReportParagraph{
         "No gains: the scenario gives none (control.k_a_Nm, control.k_omega_Nms) and no design "
         "was run, so there is no closed loop to predict or simulate.",
@@ -491,7 +491,7 @@ ReportSection ConfirmationSection(const Scenario& sc, const PipelineResult& r) {
   ReportSection s{"confirmation", "Predicted vs simulated", {}};
   if (!r.simulation) {
     s.blocks.push_back(ReportParagraph{
-        r.verdict == "geometry"
+        r.verdict == Verdict::kGeometry
             ? "No closed-loop simulation: the reference motion could not be built."
             : "No closed-loop simulation was run (confirmation off, or the screen failed first).",
         {}});
@@ -856,7 +856,7 @@ ReportDocument BuildFeasibilityReport(const Scenario& sc, const PipelineResult& 
   ReportDocument d;
   d.title = "Route imaging feasibility: " + sc.name;
   d.subtitle = sc.mission.route->Describe();
-  const Verdict v = MakeVerdict(sc, r);
+  const VerdictBox v = MakeVerdict(sc, r);
   d.verdict = v.text;
   d.verdict_status = v.status;
   d.sections.push_back(SummarySection(sc, r, v));

@@ -255,6 +255,8 @@ TEST(TuneGains, BlurTargetCanBind) {
   pb.target_dV = 0.3 * std::max(loose.predicted.max_dV_along, loose.predicted.max_dV_cross);
   const TuningResult t = TuneGains(pb);
   ASSERT_TRUE(t.feasible) << t.verdict;
+  EXPECT_EQ(t.outcome, TuneOutcome::kTargetsMet);
+  for (const SolverResult& r : t.solvers) EXPECT_EQ(r.termination, SolverTermination::kConverged);
   EXPECT_TRUE(t.solvers_agree) << t.agreement;
   const bool blur_binds =
       std::find(t.binding.begin(), t.binding.end(), "dV_cross") != t.binding.end() ||
@@ -274,6 +276,10 @@ TEST(TuneGains, UnreachableTargetReportsTheBestAchievableAndItsLimit) {
   ASSERT_TRUE(t.best_displacement.has_value()) << t.verdict;
   EXPECT_GT(*t.best_displacement, pb.target_displacement);
   EXPECT_NE(t.verdict.find("unreachable"), std::string::npos) << t.verdict;
+  EXPECT_EQ(t.outcome, TuneOutcome::kTargetsUnreachable);
+  EXPECT_STREQ(TuneOutcomeName(t.outcome), "targets_unreachable");
+  for (const SolverResult& r : t.solvers)
+    EXPECT_EQ(r.termination, SolverTermination::kNoFeasiblePoint) << r.solver << ": " << r.status;
   EXPECT_FALSE(t.best_displacement_binding.empty());
   EXPECT_NE(t.best_displacement_binding, "none");
   // Grid over the box, hard constraints only (indices 3..8).
@@ -299,6 +305,7 @@ TEST(TuneGains, TorqueInfeasibleRouteIsReportedWithoutSearching) {
   const TuningResult t = TuneGains(pb);
   EXPECT_FALSE(t.feasible);
   EXPECT_NE(t.verdict.find("feed-forward"), std::string::npos) << t.verdict;
+  EXPECT_EQ(t.outcome, TuneOutcome::kFeedForwardExceedsTorque);
   EXPECT_EQ(t.binding.front(), "torque_x");
   EXPECT_GT(t.k_a, 0.0);  // gains still given, for the confirmation run
 }
@@ -325,8 +332,8 @@ TEST(Pipeline, SimulatedMaximaStayWithinThePredictedBounds) {
     EXPECT_LE(r.simulation->max_attitude_error_B[i], r.predicted->axes[i].attitude_tight) << i;
     EXPECT_LE(r.simulation->max_rate_error_B[i], r.predicted->axes[i].rate_tight) << i;
   }
-  EXPECT_EQ(r.verdict, "feasible");
-  EXPECT_EQ(r.gains_source, "tuned");
+  EXPECT_EQ(r.verdict, Verdict::kFeasible);
+  EXPECT_EQ(r.gains_source, GainsSource::kTuned);
 }
 
 TEST(Pipeline, ScenarioGainsAreKeptAndPredicted) {
@@ -335,7 +342,7 @@ TEST(Pipeline, ScenarioGainsAreKeptAndPredicted) {
   PipelineOptions o;
   o.confirm = false;
   const PipelineResult r = RunPipeline(sc, o);
-  EXPECT_EQ(r.gains_source, "scenario");
+  EXPECT_EQ(r.gains_source, GainsSource::kScenario);
   EXPECT_FALSE(r.tuning.has_value());
   ASSERT_TRUE(r.predicted.has_value());
   EXPECT_EQ(r.predicted->k_a, sc.mission.control.k_a);

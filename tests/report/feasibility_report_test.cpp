@@ -35,8 +35,10 @@ TuningResult HandTuning(const Scenario& sc) {
   t.k_a = sc.mission.control.k_a;
   t.k_omega = sc.mission.control.k_omega;
   t.binding = {"displacement"};
-  t.solvers = {{"nlopt", true, t.k_a, t.k_omega, -1.2, "XTOL_REACHED", 41, 0.004, 0.0},
-               {"ipopt", true, t.k_a, t.k_omega, -1.2, "Optimal Solution Found", 12, 0.02, 0.0}};
+  t.solvers = {{"nlopt", true, SolverTermination::kConverged, t.k_a, t.k_omega, -1.2,
+                "XTOL_REACHED", 41, 0.004, 0.0},
+               {"ipopt", true, SolverTermination::kConverged, t.k_a, t.k_omega, -1.2,
+                "Optimal Solution Found", 12, 0.02, 0.0}};
   t.solvers_agree = true;
   t.agreement = "NLopt and Ipopt agree to 1e-6 in ln k_a and ln k_omega.";
   t.verdict = "The targets are reachable.";
@@ -68,7 +70,7 @@ Built Build(const std::string& scenario, bool simulate, bool tuned) {
   r.check = CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft,
                              sc.mission.disturbances, FeasibilityOptions{});
   r.control = sc.mission.control;
-  r.gains_source = tuned ? "tuned" : "scenario";
+  r.gains_source = tuned ? GainsSource::kTuned : GainsSource::kScenario;
   if (tuned) r.tuning = HandTuning(sc);
   if (simulate && !r.reference.failure) {
     const SimulationModel m{gen, r.reference, sc.mission.spacecraft, sc.mission.disturbances};
@@ -83,7 +85,8 @@ Built Build(const std::string& scenario, bool simulate, bool tuned) {
            "torque saturation"}};
     }
   }
-  r.verdict = r.reference.failure ? "geometry" : (r.check.feasible ? "feasible" : "infeasible");
+  r.verdict = r.reference.failure ? Verdict::kGeometry
+                                  : (r.check.feasible ? Verdict::kFeasible : Verdict::kInfeasible);
   r.reasons = r.check.reasons;
   return b;
 }
@@ -311,7 +314,7 @@ TEST(FeasibilityReport, GeometryFailureGivesAReadableReportWithoutPlotsOfNothing
   b.r.reference_summary = Summarize(b.r.reference);
   b.r.check = CheckFeasibility(gen, b.sc.reference_options(), b.sc.mission.spacecraft,
                                b.sc.mission.disturbances, FeasibilityOptions{});
-  b.r.verdict = "geometry";
+  b.r.verdict = Verdict::kGeometry;
   const ReportDocument d = BuildFeasibilityReport(b.sc, b.r);
   EXPECT_EQ(d.verdict_status, ReportStatus::kFail);
   EXPECT_EQ(d.verdict.rfind("Not imageable", 0), 0u) << d.verdict;

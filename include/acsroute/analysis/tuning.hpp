@@ -163,10 +163,31 @@ struct ConstraintGradient {
 std::vector<ConstraintGradient> ConstraintGradients(const TuningProblem& problem, double k_a,
                                                     double k_omega);
 
+/// How one solver's run ended (in the manner of Ceres' Solver::Summary termination type).
+enum class SolverTermination {
+  kConverged,        ///< converged to a point meeting every constraint
+  kNoFeasiblePoint,  ///< converged or stopped, but no point meets every constraint
+  kSolverFailure,    ///< the solver itself failed (numerical trouble, iteration limit, ...)
+};
+/// Stable spelling: "converged", "no_feasible_point", "solver_failure".
+const char* SolverTerminationName(SolverTermination termination);
+
+/// Outcome of the gain design as a whole.
+enum class TuneOutcome {
+  kTargetsMet,                ///< gains meeting every target and hard constraint were found
+  kFeedForwardExceedsTorque,  ///< the feed-forward alone exceeds a wheel's torque: no gains help
+  kHardConstraintsViolated,   ///< no gains meet the torque budget, bandwidth and damping
+  kTargetsUnreachable,        ///< hard constraints met, but the pointing or blur target is not
+};
+/// Stable spelling: "targets_met", "feed_forward_exceeds_torque", "hard_constraints_violated",
+/// "targets_unreachable".
+const char* TuneOutcomeName(TuneOutcome outcome);
+
 /// One solver's answer.
 struct SolverResult {
   std::string solver;    ///< "nlopt" or "ipopt"
   bool success = false;  ///< converged to a point meeting every constraint
+  SolverTermination termination = SolverTermination::kSolverFailure;
   double k_a = 0.0, k_omega = 0.0;
   double objective = 0.0;      ///< ln(k_a / 1 N m) + ln(k_omega / 1 N m s)
   std::string status;          ///< solver's own status text (Ipopt: the KKT status)
@@ -176,7 +197,8 @@ struct SolverResult {
 };
 
 struct TuningResult {
-  bool feasible = false;             ///< the targets are reachable
+  bool feasible = false;  ///< the targets are reachable
+  TuneOutcome outcome = TuneOutcome::kTargetsUnreachable;
   double k_a = 0.0, k_omega = 0.0;   ///< chosen gains (best feasible solver answer)
   std::vector<std::string> binding;  ///< active constraints at the optimum (names)
   std::vector<SolverResult> solvers;

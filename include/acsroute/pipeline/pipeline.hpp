@@ -17,6 +17,24 @@
 
 namespace acsroute {
 
+/// Outcome of a run.
+enum class Verdict {
+  kFeasible,    ///< every hard check passes and the targets are met (designed or simulated)
+  kInfeasible,  ///< a hard check or a target fails (reasons say which)
+  kGeometry,    ///< the reference motion cannot be built (not imageable)
+};
+/// The stable spelling in JSON, CSV and text: "feasible", "infeasible", "geometry".
+const char* VerdictName(Verdict verdict);
+
+/// Where the gains of the confirmation come from.
+enum class GainsSource {
+  kNone,      ///< no gains: the scenario gives none and no design was run
+  kScenario,  ///< the scenario's control.k_a_Nm and k_omega_Nms
+  kTuned,     ///< designed by TuneGains
+};
+/// The stable spelling: "none", "scenario", "tuned".
+const char* GainsSourceName(GainsSource source);
+
 /// One row of the predicted-vs-simulated table.
 struct ConfirmationRow {
   std::string quantity;  ///< "max_displacement_m", "max_image_velocity_error_along_m_s", ...
@@ -45,12 +63,11 @@ struct PipelineResult {
   std::optional<Prediction> predicted;
   std::optional<TuningProblem> problem;  ///< the design problem (envelope, sensitivities)
   ControllerOptions control;             ///< gains used for the confirmation
-  std::string gains_source;              ///< "scenario" or "tuned"
+  GainsSource gains_source = GainsSource::kNone;
   std::optional<SimulationSummary> simulation;
   std::vector<SimulationRow> rows;  ///< when keep_series
   std::vector<ConfirmationRow> confirmation;
-  /// "feasible", "infeasible" (a hard check or the targets fail) or "geometry" (no reference).
-  std::string verdict;
+  Verdict verdict = Verdict::kInfeasible;
   std::vector<std::string> reasons;  ///< sentences explaining a non-feasible verdict
   double timing_check_s = 0, timing_tune_s = 0, timing_simulate_s = 0;
 };
