@@ -12,12 +12,6 @@
 namespace acsroute {
 namespace {
 
-[[noreturn]] void ThrowSizeMismatch(const char* where, const char* what, Eigen::Index got,
-                                    Eigen::Index wheels) {
-  throw std::invalid_argument(
-      fmt::format("{}: {} has {} entries for {} wheels", where, what, got, wheels));
-}
-
 WheelAssembly UniformLimits(const WheelAxes& axes, const Wheels& w) {
   WheelAssembly a;
   a.axes_B = axes;
@@ -45,6 +39,12 @@ WheelVector LeastNormTorques(const WheelAxes& A, const Eigen::Vector3d& v) {
 
 }  // namespace
 
+void ThrowWheelSizeMismatch(const char* where, const char* what, Eigen::Index got,
+                            Eigen::Index wheels) {
+  throw std::invalid_argument(
+      fmt::format("{}: {} has {} entries for {} wheels", where, what, got, wheels));
+}
+
 WheelMatrix DistributionMatrix(const WheelAssembly& wheels) {
   const WheelAxes& A = wheels.axes_B;
   const Eigen::Matrix3d inv = AxesGram(A).llt().solve(Eigen::Matrix3d::Identity());
@@ -55,7 +55,7 @@ WheelVector CommandedWheelTorques(const WheelAssembly& wheels, const Eigen::Vect
                                   const Eigen::Vector3d& w_IB_B, const WheelVector& h) {
   const WheelAxes& A = wheels.axes_B;
   if (h.size() != A.cols()) [[unlikely]]
-    ThrowSizeMismatch("CommandedWheelTorques", "h", h.size(), A.cols());
+    ThrowWheelSizeMismatch("CommandedWheelTorques", "h", h.size(), A.cols());
   return LeastNormTorques(A, M_ctrl_B + w_IB_B.cross(AxesTimes(A, h)));
 }
 
@@ -104,9 +104,10 @@ void WheelAssembly::Validate() const {
   if (n < 1 || n > kMaxWheels)
     throw std::invalid_argument(
         fmt::format("wheels: {} wheels: must be between 1 and {}", n, kMaxWheels));
-  if (max_torque.size() != n) ThrowSizeMismatch("wheels", "max_torque", max_torque.size(), n);
-  if (min_torque.size() != n) ThrowSizeMismatch("wheels", "min_torque", min_torque.size(), n);
-  if (max_momentum.size() != n) ThrowSizeMismatch("wheels", "max_momentum", max_momentum.size(), n);
+  if (max_torque.size() != n) ThrowWheelSizeMismatch("wheels", "max_torque", max_torque.size(), n);
+  if (min_torque.size() != n) ThrowWheelSizeMismatch("wheels", "min_torque", min_torque.size(), n);
+  if (max_momentum.size() != n)
+    ThrowWheelSizeMismatch("wheels", "max_momentum", max_momentum.size(), n);
   for (Eigen::Index j = 0; j < n; ++j) {
     const double norm = axes_B.col(j).norm();
     // Axes come from a file or from cos/sin: 1e-9 admits any rounding, no real misalignment.
@@ -141,7 +142,7 @@ ActuatorOutput AllocateWheelTorques(const WheelAssembly& wheels, const Eigen::Ve
   const WheelAxes& A = wheels.axes_B;
   const Eigen::Index n = A.cols();
   if (h.size() != n) [[unlikely]]
-    ThrowSizeMismatch("AllocateWheelTorques", "h", h.size(), n);
+    ThrowWheelSizeMismatch("AllocateWheelTorques", "h", h.size(), n);
   const Eigen::Vector3d gyro_B = w_IB_B.cross(AxesTimes(A, h));  // w x A h
   ActuatorOutput out;
   out.tau_command = LeastNormTorques(A, M_ctrl_B + gyro_B);

@@ -6,15 +6,6 @@
 #include <stdexcept>
 
 namespace acsroute {
-namespace {
-
-[[noreturn]] void ThrowSizeMismatch(const char* where, const char* what, Eigen::Index got,
-                                    Eigen::Index wheels) {
-  throw std::invalid_argument(
-      fmt::format("{}: {} has {} entries for {} wheels", where, what, got, wheels));
-}
-
-}  // namespace
 
 PlantVector Pack(const PlantState& x) {
   PlantVector v(7 + x.h.size());
@@ -43,9 +34,9 @@ PlantRates PlantDerivative(const Eigen::Matrix3d& J_B, const Eigen::Matrix3d& J_
                            const Eigen::Vector3d& M_ext_B) {
   const Eigen::Index n = axes_B.cols();
   if (x.h.size() != n) [[unlikely]]
-    ThrowSizeMismatch("PlantDerivative", "h", x.h.size(), n);
+    ThrowWheelSizeMismatch("PlantDerivative", "h", x.h.size(), n);
   if (tau.size() != n) [[unlikely]]
-    ThrowSizeMismatch("PlantDerivative", "tau", tau.size(), n);
+    ThrowWheelSizeMismatch("PlantDerivative", "tau", tau.size(), n);
   const Eigen::Vector3d& w = x.w_IB_B;
   const Eigen::Vector3d H_B = J_B * w + AxesTimes(axes_B, x.h);
   PlantRates r;
@@ -70,7 +61,7 @@ PlantVector PackRates(const PlantRates& r) {
 Eigen::Vector3d TotalMomentum_I(const Eigen::Matrix3d& J_B, const WheelAxes& axes_B,
                                 const PlantState& x) {
   if (x.h.size() != axes_B.cols())
-    ThrowSizeMismatch("TotalMomentum_I", "h", x.h.size(), axes_B.cols());
+    ThrowWheelSizeMismatch("TotalMomentum_I", "h", x.h.size(), axes_B.cols());
   return x.q_IB * (J_B * x.w_IB_B + AxesTimes(axes_B, x.h));
 }
 

@@ -32,6 +32,11 @@ inline Eigen::Vector3d AxesTimes(const WheelAxes& A, const WheelVector& v) {
   return s;
 }
 
+/// Throws std::invalid_argument "WHERE: WHAT has GOT entries for WHEELS wheels": the one message
+/// for a per-wheel vector of the wrong size (wheels and plant functions).
+[[noreturn]] void ThrowWheelSizeMismatch(const char* where, const char* what, Eigen::Index got,
+                                         Eigen::Index wheels);
+
 /// N reaction wheels with per-wheel limits.
 struct WheelAssembly {
   WheelAxes axes_B;           ///< unit spin axes in B, one column per wheel
