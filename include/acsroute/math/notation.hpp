@@ -8,6 +8,9 @@
 ///   B  spacecraft body, principal axes, origin at the centre of mass (paper: BF).
 ///   C  camera: x along the boresight, y antiparallel to the required image velocity (paper: CF).
 ///   R  reference, the desired camera attitude (paper: RF), basis e1, e2, e3 of eq. (4).
+///   D  desired body frame: the body attitude that puts the camera on R, R_ID = R_IR R_CB
+///      (the paper's D = R_BI is the actual body's; A = R_BD is the attitude error of sec. 3.2,
+///      A = G F G^T with F = R_CR, G = R_BC).
 ///   T  the target point on the route (a point, not a frame); S the satellite's centre of mass.
 ///
 /// Names (Drake's monogram notation)
