@@ -121,14 +121,15 @@ double OmegaMax(const Eigen::Matrix3d& J, double max_torque) {
   return std::sqrt(max_torque / dmax);  // sec. 3.5
 }
 
-double CurvatureBound(double f, double V, double range, double s_min, double omega_max,
-                      double earth_rate) {
+double CurvatureBound(double focal_length, double image_velocity, double range, double s_min,
+                      double omega_max, double earth_rate) {
   const double margin_rate = omega_max - 2.0 * earth_rate;
   if (!(margin_rate > 0)) return 0.0;
   if (!std::isfinite(margin_rate)) return std::numeric_limits<double>::infinity();
-  // From w1 = ... - rho V (e1, kappa) / (f sin^3 zeta) (sec. 3.5) with |w1| <= omega_max and
-  // the Earth-rate terms bounded by 2 Omega_E: eq. (12), 3 sqrt(3)/8 = (sqrt(3)/2)^3 -> s_min^3.
-  return f * s_min * s_min * s_min * margin_rate / (range * V);
+  // From w1 = ... - rho image_velocity (e1, kappa) / (focal_length sin^3 zeta) (sec. 3.5) with |w1|
+  // <= omega_max and the Earth-rate terms bounded by 2 Omega_E: eq. (12), 3 sqrt(3)/8 =
+  // (sqrt(3)/2)^3 -> s_min^3.
+  return focal_length * s_min * s_min * s_min * margin_rate / (range * image_velocity);
 }
 
 Eigen::Vector3d RouteCurvature_E(const Route& route, double p) {
@@ -138,29 +139,34 @@ Eigen::Vector3d RouteCurvature_E(const Route& route, double p) {
   return tau.cross(dtau) / (n * n * n);
 }
 
-FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen, const ReferenceOptions& ro,
-                                   const Spacecraft& sc, const DisturbanceModel& dist,
-                                   const FeasibilityOptions& fo) {
-  fo.Validate();
-  ReferenceOptions o = ro;
-  o.sample_interval = fo.sample_interval;
-  o.step = std::min(fo.step, fo.sample_interval);
-  return CheckFeasibility(gen, SynthesizeReference(gen, o), ro, sc, dist, fo);
+FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
+                                   const ReferenceOptions& reference_options,
+                                   const Spacecraft& spacecraft,
+                                   const DisturbanceModel& disturbances,
+                                   const FeasibilityOptions& options) {
+  options.Validate();
+  ReferenceOptions o = reference_options;
+  o.sample_interval = options.sample_interval;
+  o.step = std::min(options.step, options.sample_interval);
+  return CheckFeasibility(gen, SynthesizeReference(gen, o), reference_options, spacecraft,
+                          disturbances, options);
 }
 
 FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
-                                   const ReferenceTrajectory& reference, const ReferenceOptions& ro,
-                                   const Spacecraft& sc, const DisturbanceModel& dist,
-                                   const FeasibilityOptions& fo) {
-  fo.Validate();
-  sc.wheels.Validate();
+                                   const ReferenceTrajectory& reference,
+                                   const ReferenceOptions& reference_options,
+                                   const Spacecraft& spacecraft,
+                                   const DisturbanceModel& disturbances,
+                                   const FeasibilityOptions& options) {
+  options.Validate();
+  spacecraft.wheels.Validate();
   const ReferenceTrajectory& traj = reference;
   FeasibilityResult res;
   res.reference = Summarize(traj);
   res.geometry_failure = traj.failure;
-  const Context ctx{gen, sc, dist, sc.J_B + dist.inertia_error_B};
+  const Context ctx{gen, spacecraft, disturbances, spacecraft.J_B + disturbances.inertia_error_B};
   const EarthModel& earth = gen.earth();
-  const WheelAssembly& wheels = sc.wheels;
+  const WheelAssembly& wheels = spacecraft.wheels;
   const int nw = wheels.size();
   // omega_max of (12) with the plant's inertia J + dJ, the one the torque checks use, and the
   // torque the assembly can deliver about every body axis (sec. 3.5).
@@ -171,12 +177,11 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
   std::vector<ReferenceSample> S;
   {
     const auto& all = traj.samples;
-    const double dt = all.size() > 1 ? all[1].t - all[0].t : fo.sample_interval;
+    const double dt = all.size() > 1 ? all[1].t - all[0].t : options.sample_interval;
     const std::size_t stride =
-        dt > 0
-            ? std::max<std::size_t>(
-                  1, static_cast<std::size_t>(std::lround(std::min(fo.sample_interval / dt, 1e9))))
-            : 1;
+        dt > 0 ? std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(
+                                              std::min(options.sample_interval / dt, 1e9))))
+               : 1;
     for (std::size_t k = 0; k < all.size(); k += stride) S.push_back(all[k]);
     if (!all.empty() && (all.size() - 1) % stride != 0) S.push_back(all.back());
   }
@@ -189,7 +194,7 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
     Environment(ctx, S[k], &env_B, &env_I);
     // dH_I/dt = M_ext_I (only external torques change the total momentum); trapezoid, error
     // h^2/12 * T * max|M_ext''| ~ negligible against the wheel capacity (docs/feasibility.md).
-    H[k] = k == 0 ? sc.initial_total_momentum_I
+    H[k] = k == 0 ? spacecraft.initial_total_momentum_I
                   : H[k - 1] + 0.5 * (S[k].t - S[k - 1].t) * (env_I_prev + env_I);
     dem[k] = DemandAt(ctx, S[k], H[k], env_B, env_I);
     env_B_prev = env_B;
@@ -252,7 +257,7 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
       const double kappa = k_I.norm(), kappa_e1 = k_I.dot(s.R_IR.col(0));
       const double bound =
           CurvatureBound(gen.camera().focal_length, gen.camera().image_velocity, s.range,
-                         ro.min_sin_zeta, res.omega_max, earth.rotation_rate);
+                         reference_options.min_sin_zeta, res.omega_max, earth.rotation_rate);
       res.series.curvature.push_back(kappa);
       res.series.curvature_e1.push_back(kappa_e1);
       res.series.curvature_bound.push_back(bound);
@@ -347,9 +352,19 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
     };
     // Visibility: min elevation of the satellite above the target's horizon.
     Check vis{"visibility", 90, 0, "deg", std::nullopt, true, true, 0, 0, {}, {}};
-    Check off{"off_nadir", 0, ro.max_off_nadir * kDegPerRad, "deg", std::nullopt, true, true, 0, 0,
-              {},          {}};
-    Check sz{"sin_zeta", 1, ro.min_sin_zeta, "-", std::nullopt, true, true, 0, 0, {}, {}};
+    Check off{"off_nadir",
+              0,
+              reference_options.max_off_nadir * kDegPerRad,
+              "deg",
+              std::nullopt,
+              true,
+              true,
+              0,
+              0,
+              {},
+              {}};
+    Check sz{"sin_zeta", 1, reference_options.min_sin_zeta, "-", std::nullopt, true, true, 0, 0,
+             {},         {}};
     Check tg{"tangent_e2", 1, kDegenerateSinZeta, "-", std::nullopt, true, true, 0, 0, {}, {}};
     // The samples plus, if the synthesis stopped, the geometry at the failing point itself (real
     // values there, never placeholders).
@@ -381,7 +396,8 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
     tg.margin = LowerMargin(tg.value, tg.limit);
     Check span{"span",
                res.reference.duration,
-               std::isnan(ro.duration) ? res.reference.duration : ro.duration,
+               std::isnan(reference_options.duration) ? res.reference.duration
+                                                      : reference_options.duration,
                "s",
                std::nullopt,
                true,
@@ -392,11 +408,12 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
                {}};
     span.margin = LowerMargin(span.value, span.limit);
     from_failure(span, GeometryFailureKind::kRouteEnded, 1.0);
-    if (gf && gf->kind == GeometryFailureKind::kRouteEnded) span.value = gf->t - ro.t_start;
+    if (gf && gf->kind == GeometryFailureKind::kRouteEnded)
+      span.value = gf->t - reference_options.t_start;
     if (gf && gf->kind != GeometryFailureKind::kRouteEnded) {
       // The reference stopped early for another reason: the span is not covered either.
       span.passed = false;
-      span.value = gf->t - ro.t_start;
+      span.value = gf->t - reference_options.t_start;
       span.worst_t = gf->t;
       span.reason = fmt::format(
           "the reference covers only {:.1f} s of the {:.1f} s span (geometry "

@@ -320,25 +320,26 @@ bool IsTorqueRow(const TuningProblem& pb, int k) {
 
 }  // namespace
 
-std::vector<std::string> ConstraintNames(const TuningProblem& pb) {
+std::vector<std::string> ConstraintNames(const TuningProblem& problem) {
   std::vector<std::string> names = {"displacement", "dV_along", "dV_cross"};
-  for (int j = 0; j < NumWheels(pb); ++j)
-    names.push_back("torque_" + (j < static_cast<int>(pb.wheel_names.size())
-                                     ? pb.wheel_names[j]
+  for (int j = 0; j < NumWheels(problem); ++j)
+    names.push_back("torque_" + (j < static_cast<int>(problem.wheel_names.size())
+                                     ? problem.wheel_names[j]
                                      : std::to_string(j + 1)));
   for (const char* n : {"bandwidth", "zeta_min", "zeta_max"}) names.push_back(n);
   return names;
 }
 
-Prediction Predict(const TuningProblem& pb, double k_a, double k_w) {
+Prediction Predict(const TuningProblem& problem, double k_a, double k_omega) {
   Prediction p;
   p.k_a = k_a;
-  p.k_omega = k_w;
-  const AxisState s = Axes(pb, k_a, k_w);
-  for (int i = 0; i < 3; ++i) p.axes[i] = ComputeAxisBounds(pb.J_axis[i], k_a, k_w, pb.M_max[i]);
+  p.k_omega = k_omega;
+  const AxisState s = Axes(problem, k_a, k_omega);
+  for (int i = 0; i < 3; ++i)
+    p.axes[i] = ComputeAxisBounds(problem.J_axis[i], k_a, k_omega, problem.M_max[i]);
   p.max_attitude_error = s.a.norm();
   p.max_rate_error = s.w.norm();
-  for (const ImagingSensitivity& se : pb.sensitivities) {
+  for (const ImagingSensitivity& se : problem.sensitivities) {
     for (int v = 0; v < 4; ++v)
       p.max_displacement = std::max(p.max_displacement, VertexDisplacement(se, v, s.a, nullptr));
     p.max_dV_along = std::max(p.max_dV_along, SampleDV(se, 0, s.a, s.w));
@@ -346,48 +347,52 @@ Prediction Predict(const TuningProblem& pb, double k_a, double k_w) {
     // sec. 3.4 simple forms: |dr| ~ rho |dpsi|, |dV2| ~ f |dpsi| (|w0| + |W_E|) + f |dw|,
     // |dV3| ~ the same + V |dpsi|.
     p.max_displacement_paper = std::max(p.max_displacement_paper, se.range * s.a.norm());
-    const double common = pb.focal_length * (s.a.norm() * se.w_ref_plus_earth + s.w.norm());
+    const double common = problem.focal_length * (s.a.norm() * se.w_ref_plus_earth + s.w.norm());
     p.max_dV_along_paper = std::max(p.max_dV_along_paper, common);
-    p.max_dV_cross_paper = std::max(p.max_dV_cross_paper, common + pb.image_velocity * s.a.norm());
+    p.max_dV_cross_paper =
+        std::max(p.max_dV_cross_paper, common + problem.image_velocity * s.a.norm());
   }
-  p.torque = WheelVector::Zero(NumWheels(pb));
-  for (int j = 0; j < NumWheels(pb); ++j) p.torque[j] = WheelTorqueBound(pb, s, k_a, k_w, j);
+  p.torque = WheelVector::Zero(NumWheels(problem));
+  for (int j = 0; j < NumWheels(problem); ++j)
+    p.torque[j] = WheelTorqueBound(problem, s, k_a, k_omega, j);
   p.bandwidth = s.w_n.maxCoeff();
   p.zeta_min = s.zeta.minCoeff();
   p.zeta_max = s.zeta.maxCoeff();
   return p;
 }
 
-std::vector<double> ConstraintValues(const TuningProblem& pb, const Prediction& p) {
-  std::vector<double> c(NumConstraints(pb));
-  c[0] = p.max_displacement / pb.target_displacement - 1.0;
-  c[1] = p.max_dV_along / pb.target_dV - 1.0;
-  c[2] = p.max_dV_cross / pb.target_dV - 1.0;
-  for (int j = 0; j < NumWheels(pb); ++j)
-    c[kFirstTorque + j] = p.torque[j] / pb.max_torque[j] - 1.0;
-  const int b = BandwidthRow(pb);
-  c[b] = pb.control_rate > 0
-             ? p.bandwidth / (pb.options.bandwidth_fraction * 2.0 * kPi * pb.control_rate) - 1.0
-             : -1.0;
-  c[b + 1] = pb.options.zeta_min / p.zeta_min - 1.0;
-  c[b + 2] = p.zeta_max / pb.options.zeta_max - 1.0;
+std::vector<double> ConstraintValues(const TuningProblem& problem, const Prediction& p) {
+  std::vector<double> c(NumConstraints(problem));
+  c[0] = p.max_displacement / problem.target_displacement - 1.0;
+  c[1] = p.max_dV_along / problem.target_dV - 1.0;
+  c[2] = p.max_dV_cross / problem.target_dV - 1.0;
+  for (int j = 0; j < NumWheels(problem); ++j)
+    c[kFirstTorque + j] = p.torque[j] / problem.max_torque[j] - 1.0;
+  const int b = BandwidthRow(problem);
+  c[b] =
+      problem.control_rate > 0
+          ? p.bandwidth / (problem.options.bandwidth_fraction * 2.0 * kPi * problem.control_rate) -
+                1.0
+          : -1.0;
+  c[b + 1] = problem.options.zeta_min / p.zeta_min - 1.0;
+  c[b + 2] = p.zeta_max / problem.options.zeta_max - 1.0;
   return c;
 }
 
-std::vector<ConstraintGradient> ConstraintGradients(const TuningProblem& pb, double k_a,
-                                                    double k_w) {
-  const AxisState s = Axes(pb, k_a, k_w);
-  std::vector<ConstraintGradient> out(NumConstraints(pb));
+std::vector<ConstraintGradient> ConstraintGradients(const TuningProblem& problem, double k_a,
+                                                    double k_omega) {
+  const AxisState s = Axes(problem, k_a, k_omega);
+  std::vector<ConstraintGradient> out(NumConstraints(problem));
   // Active sample of each max (the derivative of the max where the argmax is unique).
   double best_d = -1, best_v[2] = {-1, -1};
-  for (const ImagingSensitivity& se : pb.sensitivities) {
+  for (const ImagingSensitivity& se : problem.sensitivities) {
     for (int v = 0; v < 4; ++v) {
       Eigen::RowVector3d ga;
       const double d = VertexDisplacement(se, v, s.a, &ga);
       if (d > best_d) {
         best_d = d;
-        const Eigen::RowVector2d g = ga * s.da / pb.target_displacement;
-        out[0] = {d / pb.target_displacement - 1.0, g[0], g[1]};
+        const Eigen::RowVector2d g = ga * s.da / problem.target_displacement;
+        out[0] = {d / problem.target_displacement - 1.0, g[0], g[1]};
       }
     }
     for (int j = 0; j < 2; ++j) {
@@ -395,26 +400,28 @@ std::vector<ConstraintGradient> ConstraintGradients(const TuningProblem& pb, dou
       if (v > best_v[j]) {
         best_v[j] = v;
         const Eigen::RowVector2d g =
-            (se.G_psi.row(j).cwiseAbs() * s.da + se.G_w.row(j).cwiseAbs() * s.dw) / pb.target_dV;
-        out[1 + j] = {v / pb.target_dV - 1.0, g[0], g[1]};
+            (se.G_psi.row(j).cwiseAbs() * s.da + se.G_w.row(j).cwiseAbs() * s.dw) /
+            problem.target_dV;
+        out[1 + j] = {v / problem.target_dV - 1.0, g[0], g[1]};
       }
     }
   }
-  for (int j = 0; j < NumWheels(pb); ++j) out[kFirstTorque + j] = TorqueRow(pb, s, k_a, k_w, j);
+  for (int j = 0; j < NumWheels(problem); ++j)
+    out[kFirstTorque + j] = TorqueRow(problem, s, k_a, k_omega, j);
   // bandwidth: w_n = sqrt(2 k_a / J_min) -> d/dln k_a = w_n / 2.
-  const int b = BandwidthRow(pb);
-  if (pb.control_rate > 0) {
-    const double lim = pb.options.bandwidth_fraction * 2.0 * kPi * pb.control_rate;
+  const int b = BandwidthRow(problem);
+  if (problem.control_rate > 0) {
+    const double lim = problem.options.bandwidth_fraction * 2.0 * kPi * problem.control_rate;
     const double wn = s.w_n.maxCoeff();
     out[b] = {wn / lim - 1.0, 0.5 * wn / lim, 0.0};
   } else {
     out[b] = {-1.0, 0.0, 0.0};
   }
-  // zeta = k_w / (2 sqrt(2 k_a J)): d ln zeta = (-1/2, 1).
+  // zeta = k_omega / (2 sqrt(2 k_a J)): d ln zeta = (-1/2, 1).
   const double zmin = s.zeta.minCoeff(), zmax = s.zeta.maxCoeff();
-  const double cmin = pb.options.zeta_min / zmin;
+  const double cmin = problem.options.zeta_min / zmin;
   out[b + 1] = {cmin - 1.0, 0.5 * cmin, -cmin};
-  const double cmax = zmax / pb.options.zeta_max;
+  const double cmax = zmax / problem.options.zeta_max;
   out[b + 2] = {cmax - 1.0, -0.5 * cmax, cmax};
   return out;
 }
@@ -576,9 +583,9 @@ const char* NloptStatusText(nlopt::result r) {
 
 }  // namespace
 
-SolverResult SolveWithNlopt(const TuningProblem& pb) {
+SolverResult SolveWithNlopt(const TuningProblem& problem) {
   const auto t0 = std::chrono::steady_clock::now();
-  const NloptRun r = RunNlopt(pb, 0);
+  const NloptRun r = RunNlopt(problem, 0);
   SolverResult out;
   out.solver = "nlopt";
   out.k_a = std::exp(r.x);
@@ -803,19 +810,20 @@ void AddNearActive(const TuningProblem& pb, double k_a, double k_w, std::vector<
 
 }  // namespace
 
-SolverResult SolveWithIpopt(const TuningProblem& pb) {
+SolverResult SolveWithIpopt(const TuningProblem& problem) {
   const auto t0 = std::chrono::steady_clock::now();
-  const TuningOptions& o = pb.options;
+  const TuningOptions& o = problem.options;
   SolverResult out;
   out.solver = "ipopt";
   // Independent start (not NLopt's answer): the pointing target met with f = 1 on the worst
   // axis, i.e. k_a = M_max / (2 a_target) with a_target = D / max range, at zeta = 0.7.
   double max_range = 0;
-  for (const ImagingSensitivity& s : pb.sensitivities) max_range = std::max(max_range, s.range);
-  const double a_target = pb.target_displacement / std::max(max_range, 1.0);
-  double k_a0 = std::max(pb.M_max.maxCoeff(), 1e-12) / (2.0 * a_target);
+  for (const ImagingSensitivity& s : problem.sensitivities)
+    max_range = std::max(max_range, s.range);
+  const double a_target = problem.target_displacement / std::max(max_range, 1.0);
+  double k_a0 = std::max(problem.M_max.maxCoeff(), 1e-12) / (2.0 * a_target);
   k_a0 = std::clamp(k_a0, o.k_a_min * 10, o.k_a_max / 10);
-  double k_w0 = 2.0 * 0.7 * std::sqrt(2.0 * k_a0 * pb.J_axis.maxCoeff());
+  double k_w0 = 2.0 * 0.7 * std::sqrt(2.0 * k_a0 * problem.J_axis.maxCoeff());
   k_w0 = std::clamp(k_w0, o.k_omega_min * 10, o.k_omega_max / 10);
 
   // One Ipopt solve at a time in the process: its linear solver MUMPS (Debian's sequential
@@ -840,12 +848,12 @@ SolverResult SolveWithIpopt(const TuningProblem& pb) {
     return out;
   }
   std::vector<SampleRef> set;
-  AddNearActive(pb, k_a0, k_w0, &set);
+  AddNearActive(problem, k_a0, k_w0, &set);
   double x = std::log(k_a0), y = std::log(k_w0);
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
   int iterations = 0;
   for (int round = 0; round < 8; ++round) {
-    Ipopt::SmartPtr<TuningNlp> nlp = new TuningNlp(pb, set, x, y);
+    Ipopt::SmartPtr<TuningNlp> nlp = new TuningNlp(problem, set, x, y);
     app->OptimizeTNLP(nlp);
     if (Ipopt::IsValid(app->Statistics())) iterations += app->Statistics()->IterationCount();
     status = nlp->status;
@@ -854,16 +862,17 @@ SolverResult SolveWithIpopt(const TuningProblem& pb) {
     // Exchange-method termination: the solution of the subset problem is optimal for the full
     // one when it meets the constraints of every sample (a relaxation's optimum that is feasible
     // for the original). Otherwise add the samples near-active there and solve again.
-    const std::vector<double> all = ConstraintValues(pb, Predict(pb, std::exp(x), std::exp(y)));
+    const std::vector<double> all =
+        ConstraintValues(problem, Predict(problem, std::exp(x), std::exp(y)));
     if (std::max({all[0], all[1], all[2]}) <= 1e-10) break;
     const std::size_t before = set.size();
-    AddNearActive(pb, std::exp(x), std::exp(y), &set);
+    AddNearActive(problem, std::exp(x), std::exp(y), &set);
     if (set.size() == before) break;  // nothing new to add: the violation is the NLP's own
   }
   out.k_a = std::exp(x);
   out.k_omega = std::exp(y);
   out.objective = x + y;
-  const std::vector<double> c = ConstraintValues(pb, Predict(pb, out.k_a, out.k_omega));
+  const std::vector<double> c = ConstraintValues(problem, Predict(problem, out.k_a, out.k_omega));
   out.max_violation = std::max(0.0, *std::max_element(c.begin(), c.end()));
   out.iterations = iterations;
   out.status = IpoptStatusText(status);
@@ -931,41 +940,41 @@ const char* TuneOutcomeName(TuneOutcome o) {
   return "targets_unreachable";  // unreachable
 }
 
-TuningResult TuneGains(const TuningProblem& pb) {
+TuningResult TuneGains(const TuningProblem& problem) {
   TuningResult res;
   // The torque budget cannot be met by any gains when the feed-forward alone exceeds it (the
   // feedback bound only adds to it): say so instead of letting the solvers search.
   int ff_axis = -1;  // the wheel whose feed-forward alone exceeds its limit the most
-  for (int j = 0; j < NumWheels(pb); ++j)
-    if (pb.feedforward_torque[j] >= pb.max_torque[j] &&
-        (ff_axis < 0 || pb.feedforward_torque[j] / pb.max_torque[j] >
-                            pb.feedforward_torque[ff_axis] / pb.max_torque[ff_axis]))
+  for (int j = 0; j < NumWheels(problem); ++j)
+    if (problem.feedforward_torque[j] >= problem.max_torque[j] &&
+        (ff_axis < 0 || problem.feedforward_torque[j] / problem.max_torque[j] >
+                            problem.feedforward_torque[ff_axis] / problem.max_torque[ff_axis]))
       ff_axis = j;
   if (ff_axis >= 0) {
     // Gains for the confirmation run: the softest that would meet the targets were the wheels
     // strong enough (the nominal design), else those minimising the bounds; never the stiffest
     // loop, which would only saturate the wheels harder.
-    NloptRun both = RunNlopt(pb, 0, true);
-    if (both.violation > 1e-8) both = RunNlopt(pb, 3, true);
+    NloptRun both = RunNlopt(problem, 0, true);
+    if (both.violation > 1e-8) both = RunNlopt(problem, 3, true);
     res.feasible = false;
     res.outcome = TuneOutcome::kFeedForwardExceedsTorque;
     res.solvers_agree = true;
     res.agreement = "solvers not run: no gains can meet the torque budget";
     res.k_a = std::exp(both.x);
     res.k_omega = std::exp(both.y);
-    res.predicted = Predict(pb, res.k_a, res.k_omega);
-    res.binding = {ConstraintNames(pb)[kFirstTorque + ff_axis]};
+    res.predicted = Predict(problem, res.k_a, res.k_omega);
+    res.binding = {ConstraintNames(problem)[kFirstTorque + ff_axis]};
     res.verdict = fmt::format(
         "no gains can meet the torque budget: the feed-forward along the reference alone needs "
         "{:.4g} N m on wheel {} against {:.4g} N m available (route infeasible for "
         "torque); the gains shown are the softest that would meet the targets with enough torque",
-        pb.feedforward_torque[ff_axis], ConstraintNames(pb)[kFirstTorque + ff_axis].substr(7),
-        pb.max_torque[ff_axis]);
+        problem.feedforward_torque[ff_axis],
+        ConstraintNames(problem)[kFirstTorque + ff_axis].substr(7), problem.max_torque[ff_axis]);
     return res;
   }
-  const std::string& which = pb.options.solver;
-  if (which == "nlopt" || which == "both") res.solvers.push_back(SolveWithNlopt(pb));
-  if (which == "ipopt" || which == "both") res.solvers.push_back(SolveWithIpopt(pb));
+  const std::string& which = problem.options.solver;
+  if (which == "nlopt" || which == "both") res.solvers.push_back(SolveWithNlopt(problem));
+  if (which == "ipopt" || which == "both") res.solvers.push_back(SolveWithIpopt(problem));
   const SolverResult* best = nullptr;
   for (const SolverResult& s : res.solvers)
     if (s.success && (!best || s.objective < best->objective)) best = &s;
@@ -975,11 +984,12 @@ TuningResult TuneGains(const TuningProblem& pb) {
     if (a.success && b.success) {
       const double dx = std::abs(std::log(a.k_a / b.k_a)),
                    dy = std::abs(std::log(a.k_omega / b.k_omega));
-      res.solvers_agree = dx <= pb.options.agreement_tol && dy <= pb.options.agreement_tol;
+      res.solvers_agree =
+          dx <= problem.options.agreement_tol && dy <= problem.options.agreement_tol;
       res.agreement = fmt::format(
           "NLopt and Ipopt {}: k_a differ by {:.2g}%, k_omega by {:.2g}% (tolerance {:.2g}%)",
           res.solvers_agree ? "agree" : "DISAGREE", 100 * std::expm1(dx), 100 * std::expm1(dy),
-          100 * std::expm1(pb.options.agreement_tol));
+          100 * std::expm1(problem.options.agreement_tol));
     } else if (a.success != b.success) {
       res.solvers_agree = false;
       res.agreement =
@@ -996,8 +1006,8 @@ TuningResult TuneGains(const TuningProblem& pb) {
     res.outcome = TuneOutcome::kTargetsMet;
     res.k_a = best->k_a;
     res.k_omega = best->k_omega;
-    res.binding = Binding(pb, res.k_a, res.k_omega, 0);
-    res.predicted = Predict(pb, res.k_a, res.k_omega);
+    res.binding = Binding(problem, res.k_a, res.k_omega, 0);
+    res.predicted = Predict(problem, res.k_a, res.k_omega);
     res.verdict = fmt::format(
         "targets met: k_a = {:.4g} N m, k_omega = {:.4g} N m s (w_n {:.3g}-{:.3g} rad/s, zeta "
         "{:.3g}-{:.3g}); binding: {}",
@@ -1008,25 +1018,26 @@ TuningResult TuneGains(const TuningProblem& pb) {
     return res;
   }
   // Unreachable: best pointing, best blur, and a compromise within the hard constraints.
-  const NloptRun point = RunNlopt(pb, 1), blur = RunNlopt(pb, 2), both = RunNlopt(pb, 3);
+  const NloptRun point = RunNlopt(problem, 1), blur = RunNlopt(problem, 2),
+                 both = RunNlopt(problem, 3);
   const bool hard_ok = both.violation <= 1e-8;
   if (point.violation <= 1e-8) {
-    res.best_displacement = Predict(pb, std::exp(point.x), std::exp(point.y)).max_displacement;
-    res.best_displacement_binding = Join(Binding(pb, std::exp(point.x), std::exp(point.y), 3));
+    res.best_displacement = Predict(problem, std::exp(point.x), std::exp(point.y)).max_displacement;
+    res.best_displacement_binding = Join(Binding(problem, std::exp(point.x), std::exp(point.y), 3));
   }
   if (blur.violation <= 1e-8) {
-    const Prediction p = Predict(pb, std::exp(blur.x), std::exp(blur.y));
+    const Prediction p = Predict(problem, std::exp(blur.x), std::exp(blur.y));
     res.best_dV = std::max(p.max_dV_along, p.max_dV_cross);
-    res.best_dV_binding = Join(Binding(pb, std::exp(blur.x), std::exp(blur.y), 3));
+    res.best_dV_binding = Join(Binding(problem, std::exp(blur.x), std::exp(blur.y), 3));
   }
   res.k_a = std::exp(both.x);
   res.k_omega = std::exp(both.y);
-  res.predicted = Predict(pb, res.k_a, res.k_omega);
-  const std::vector<double> c = ConstraintValues(pb, res.predicted);
+  res.predicted = Predict(problem, res.k_a, res.k_omega);
+  const std::vector<double> c = ConstraintValues(problem, res.predicted);
   int worst = 0;
-  for (int k = 0; k < NumConstraints(pb); ++k)
+  for (int k = 0; k < NumConstraints(problem); ++k)
     if (c[k] > c[worst]) worst = k;
-  const std::vector<std::string> names = ConstraintNames(pb);
+  const std::vector<std::string> names = ConstraintNames(problem);
   res.binding = {names[worst]};
   res.outcome = hard_ok ? TuneOutcome::kTargetsUnreachable : TuneOutcome::kHardConstraintsViolated;
   if (!hard_ok) {
@@ -1039,8 +1050,9 @@ TuningResult TuneGains(const TuningProblem& pb) {
         "targets unreachable within the torque budget, bandwidth and damping range: best "
         "displacement {:.4g} m (target {:.4g} m; limited by {}), best image-velocity error "
         "{:.4g} m/s (target {:.4g} m/s; limited by {})",
-        res.best_displacement.value_or(0.0), pb.target_displacement, res.best_displacement_binding,
-        res.best_dV.value_or(0.0), pb.target_dV, res.best_dV_binding);
+        res.best_displacement.value_or(0.0), problem.target_displacement,
+        res.best_displacement_binding, res.best_dV.value_or(0.0), problem.target_dV,
+        res.best_dV_binding);
   }
   return res;
 }

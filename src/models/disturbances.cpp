@@ -34,11 +34,11 @@ double ExponentialAtmosphereDensity(double height_m) {
   return b.rho0 * std::exp(-dh / b.H_km);
 }
 
-Eigen::Vector3d GravityGradientTorque_B(double mu, const Eigen::Vector3d& r_B,
+Eigen::Vector3d GravityGradientTorque_B(double mu, const Eigen::Vector3d& p_IoS_B,
                                         const Eigen::Matrix3d& J_B) {
-  const double r2 = r_B.squaredNorm();
+  const double r2 = p_IoS_B.squaredNorm();
   const double r5 = r2 * r2 * std::sqrt(r2);
-  return 3.0 * mu / r5 * r_B.cross(J_B * r_B);  // sec. 3.2, M_grav
+  return 3.0 * mu / r5 * p_IoS_B.cross(J_B * p_IoS_B);  // sec. 3.2, M_grav
 }
 
 Eigen::Vector3d VelocityRelativeToAtmosphere_I(const EarthModel& earth,
@@ -57,14 +57,14 @@ Eigen::Vector3d AerodynamicTorque_B(const AerodynamicModel& m, double density,
          m.cp_direction_B.cross(e_v);
 }
 
-Eigen::Vector3d InertiaErrorTorque_B(const Eigen::Matrix3d& dJ, const Eigen::Vector3d& w,
-                                     const Eigen::Vector3d& w_rel, const Eigen::Matrix3d& A,
+Eigen::Vector3d InertiaErrorTorque_B(const Eigen::Matrix3d& dJ_B, const Eigen::Vector3d& w_IB_B,
+                                     const Eigen::Vector3d& w_RB_B, const Eigen::Matrix3d& A,
                                      const Eigen::Vector3d& w_ref,
                                      const Eigen::Vector3d& wdot_ref) {
   // Body acceleration the controller commands, to first order in the error: the bracket of
-  // sec. 3.2's M_in (A wdot_ref - [w_rel]x A w_ref).
-  const Eigen::Vector3d wdot = A * wdot_ref - w_rel.cross(A * w_ref);
-  return -(w.cross(dJ * w) + dJ * wdot);
+  // sec. 3.2's M_in (A wdot_ref - [w_RB_B]x A w_ref).
+  const Eigen::Vector3d wdot = A * wdot_ref - w_RB_B.cross(A * w_ref);
+  return -(w_IB_B.cross(dJ_B * w_IB_B) + dJ_B * wdot);
 }
 
 EnvironmentState EnvironmentAt(const DisturbanceModel& model, const EarthModel& earth,

@@ -99,49 +99,49 @@ ImageQuality EvaluateImageQuality(const EarthModel& earth, const Camera& camera,
   return q;
 }
 
-SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ctl,
-                           const SimulationOptions& opt,
+SimulationSummary Simulate(const SimulationModel& model, const ControllerOptions& controller,
+                           const SimulationOptions& options,
                            const std::function<void(const SimulationRow&)>& on_row) {
-  ctl.Validate();
-  opt.Validate();
-  m.spacecraft.wheels.Validate();
-  const ReferenceTrajectory& ref = m.reference;
+  controller.Validate();
+  options.Validate();
+  model.spacecraft.wheels.Validate();
+  const ReferenceTrajectory& ref = model.reference;
   if (ref.samples.empty()) throw std::invalid_argument("simulation: empty reference");
-  const EarthModel& earth = m.gen.earth();
-  const Orbit& orbit = m.gen.orbit();
-  const Camera& cam = m.spacecraft.camera;
+  const EarthModel& earth = model.gen.earth();
+  const Orbit& orbit = model.gen.orbit();
+  const Camera& cam = model.spacecraft.camera;
   const Eigen::Matrix3d& R_BC = cam.R_BC;
-  const Eigen::Matrix3d J_nom = m.spacecraft.J_B;
-  const DisturbanceModel& dist = m.disturbances;
+  const Eigen::Matrix3d J_nom = model.spacecraft.J_B;
+  const DisturbanceModel& dist = model.disturbances;
   // The plant has J + dJ, the controller J. EnvironmentalTorques adds dJ to the J it is given,
   // so it is always called with J_nom (the gravity gradient then acts on J + dJ, once).
   const Eigen::Matrix3d J_true = J_nom + dist.inertia_error_B;
   const Eigen::Matrix3d J_true_inv = J_true.inverse();
-  const int nw = m.spacecraft.wheels.size();
+  const int nw = model.spacecraft.wheels.size();
 
   const double t0 = ref.samples.front().t, t_end = ref.samples.back().t;
   // Ticks: control updates (discrete) or output instants (continuous law).
-  const bool continuous = ctl.rate == 0.0;
-  const double tick = continuous ? opt.output_interval : 1.0 / ctl.rate;
-  const int n_sub = std::max(1, static_cast<int>(std::ceil(tick / opt.step - 1e-9)));
+  const bool continuous = controller.rate == 0.0;
+  const double tick = continuous ? options.output_interval : 1.0 / controller.rate;
+  const int n_sub = std::max(1, static_cast<int>(std::ceil(tick / options.step - 1e-9)));
   const double h = tick / n_sub;
-  const int out_every = std::max(1, static_cast<int>(std::lround(opt.output_interval / tick)));
+  const int out_every = std::max(1, static_cast<int>(std::lround(options.output_interval / tick)));
   const long n_ticks = static_cast<long>(std::floor((t_end - t0) / tick + 1e-9));
 
   // Initial state: the reference at t0 with the requested error (sec. 4: aligned, zero rate).
   PlantState x;
   {
     const ReferenceSample& r0 = ref.samples.front();
-    const Eigen::Matrix3d F = RotationFromEuler231(opt.initial_attitude_error);  // R_CR
+    const Eigen::Matrix3d F = RotationFromEuler231(options.initial_attitude_error);  // R_CR
     const Eigen::Matrix3d R_IC = r0.R_IR * F.transpose();
     const Eigen::Matrix3d R_IB = R_IC * R_BC.transpose();
     x.q_IB = Eigen::Quaterniond(R_IB).normalized();
-    const Eigen::Vector3d w_IC_C = F * r0.w_IR_R + opt.initial_rate_error;
+    const Eigen::Vector3d w_IC_C = F * r0.w_IR_R + options.initial_rate_error;
     x.w_IB_B = R_BC * w_IC_C;
     // Wheels hold the rest of the total momentum: A h = R_BI H0 - J w (least norm).
     const Eigen::Vector3d need =
-        R_IB.transpose() * m.spacecraft.initial_total_momentum_I - J_true * x.w_IB_B;
-    x.h = WheelMomenta(m.spacecraft.wheels, need);
+        R_IB.transpose() * model.spacecraft.initial_total_momentum_I - J_true * x.w_IB_B;
+    x.h = WheelMomenta(model.spacecraft.wheels, need);
   }
 
   // The attitude-independent environment depends on t only: RK4 evaluates it at t, t + h/2
@@ -165,14 +165,14 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
   auto env_torque = [&](double t, const PlantState& s) -> Eigen::Vector3d {
     const Eigen::Matrix3d R_BI = s.q_IB.toRotationMatrix().transpose();
     return EnvironmentalTorques(dist, earth, J_nom, R_BI, environment(t)).total_B() +
-           opt.extra_torque_B;
+           options.extra_torque_B;
   };
   // The reference at the control and output instants (often the same instant): one slot.
   double ref_t = NAN;
   ReferenceSample ref_s;
   auto reference_at = [&](double t) -> const ReferenceSample& {
     if (t != ref_t) {
-      ref_s = ref.At(m.gen, std::min(t, t_end));
+      ref_s = ref.At(model.gen, std::min(t, t_end));
       ref_t = t;
     }
     return ref_s;
@@ -186,7 +186,7 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
   act.tau_command = WheelVector::Zero(nw);
 
   auto command = [&](double t, const PlantState& s, Eigen::Vector3d* cmd) {
-    if (opt.open_loop) {
+    if (options.open_loop) {
       ActuatorOutput a;
       a.tau = a.tau_command = WheelVector::Zero(nw);
       *cmd = Eigen::Vector3d::Zero();
@@ -194,15 +194,15 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
     }
     const ReferenceSample& r = reference_at(t);
     const Eigen::Vector3d M_ext =
-        ctl.disturbances_known ? env_torque(t, s) : Eigen::Vector3d::Zero();
-    *cmd = ControlLaw7(ctl, J_nom, R_BC, s.q_IB.toRotationMatrix(), s.w_IB_B, r, M_ext);
-    return AllocateWheelTorques(m.spacecraft.wheels, *cmd, s.w_IB_B, s.h);
+        controller.disturbances_known ? env_torque(t, s) : Eigen::Vector3d::Zero();
+    *cmd = ControlLaw7(controller, J_nom, R_BC, s.q_IB.toRotationMatrix(), s.w_IB_B, r, M_ext);
+    return AllocateWheelTorques(model.spacecraft.wheels, *cmd, s.w_IB_B, s.h);
   };
 
   auto rates = [&](double t, const PlantVector& v, const WheelVector& tau) {
     const PlantState s = Unpack(v, nw);
-    return PackRates(
-        PlantDerivative(J_true, J_true_inv, m.spacecraft.wheels.axes_B, s, tau, env_torque(t, s)));
+    return PackRates(PlantDerivative(J_true, J_true_inv, model.spacecraft.wheels.axes_B, s, tau,
+                                     env_torque(t, s)));
   };
 
   Eigen::Vector3d last_cmd = Eigen::Vector3d::Zero();
@@ -236,7 +236,7 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
     row.momentum_saturated = act.momentum_saturated;
     const Eigen::Matrix3d A = R_BC * F * R_BC.transpose();
     const Eigen::Vector3d w_rel = R_BC * row.w_RC_C;
-    row.lyapunov = 0.5 * w_rel.dot(J_nom * w_rel) + ctl.k_a * (3.0 - A.trace());
+    row.lyapunov = 0.5 * w_rel.dot(J_nom * w_rel) + controller.k_a * (3.0 - A.trace());
     // Body-axis errors, comparable with the per-axis bounds of sec. 3.3: the rotation vector
     // of A = R_BD and w_rel = w_DB_B.
     const Eigen::AngleAxisd aa(A);
@@ -277,7 +277,7 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
     }
     if (k % out_every == 0 && !emit(t, x)) break;
     if (k == n_ticks) break;
-    if (opt.integrator == Integrator::kRk4) {
+    if (options.integrator == Integrator::kRk4) {
       for (int j = 0; j < n_sub; ++j) {
         const double tj = t + j * h;
         if (continuous) {
@@ -285,7 +285,7 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
             const PlantState s = Unpack(vs, nw);
             Eigen::Vector3d cmd;
             const ActuatorOutput a = command(ts, s, &cmd);
-            return PackRates(PlantDerivative(J_true, J_true_inv, m.spacecraft.wheels.axes_B, s,
+            return PackRates(PlantDerivative(J_true, J_true_inv, model.spacecraft.wheels.axes_B, s,
                                              a.tau, env_torque(ts, s)));
           };
           v = Rk4Step(f, tj, v, h);
@@ -306,9 +306,9 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
       }
     } else {
       DormandPrinceOptions dp;
-      dp.rel_tol = opt.rel_tol;
-      dp.abs_tol = opt.rel_tol * 1e-2;
-      dp.h_initial = std::min(opt.step, tick);
+      dp.rel_tol = options.rel_tol;
+      dp.abs_tol = options.rel_tol * 1e-2;
+      dp.h_initial = std::min(options.step, tick);
       dp.h_max = tick;
       const WheelVector tau = act.tau;
       auto f = [&](double ts, const PlantVector& vs) -> PlantVector {
@@ -316,8 +316,8 @@ SimulationSummary Simulate(const SimulationModel& m, const ControllerOptions& ct
         const PlantState s = Unpack(vs, nw);
         Eigen::Vector3d cmd;
         const ActuatorOutput a = command(ts, s, &cmd);
-        return PackRates(PlantDerivative(J_true, J_true_inv, m.spacecraft.wheels.axes_B, s, a.tau,
-                                         env_torque(ts, s)));
+        return PackRates(PlantDerivative(J_true, J_true_inv, model.spacecraft.wheels.axes_B, s,
+                                         a.tau, env_torque(ts, s)));
       };
       const auto res = IntegrateDormandPrince(f, t, v, t + tick, dp);
       v = res.x;
