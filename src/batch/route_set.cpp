@@ -13,14 +13,13 @@
 #include "acsroute/io/geojson.hpp"
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/scenario.hpp"
+#include "acsroute/math/angles.hpp"
 
 namespace acsroute {
 
 using nlohmann::json;
 
 namespace {
-
-constexpr double kDeg = 180.0 / M_PI;
 
 // Where an entry is, for messages: the full form names the file ("r.jsonl:line 7"), the short
 // form is used inside another entry's message ("also line 3").
@@ -132,7 +131,8 @@ RouteSet ParseFeatureCollection(const json& doc, const std::string& file, const 
   set.format = "geojson";
   for (std::size_t k = 0; k < lines.size(); ++k) {
     json points = json::array();
-    for (const LatLon& p : lines[k].waypoints) points.push_back({p.lat * kDeg, p.lon * kDeg});
+    for (const LatLon& p : lines[k].waypoints)
+      points.push_back({p.lat * kDegPerRad, p.lon * kDegPerRad});
     json entry = {{"id", lines[k].id},
                   {"route", {{"type", "waypoints"}, {"points_deg", std::move(points)}}}};
     const Where where{fmt::format("{}:features[{}]", file, feature_index[k]),

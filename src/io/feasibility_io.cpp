@@ -6,13 +6,12 @@
 
 #include "acsroute/io/json_number.hpp"
 #include "acsroute/io/reference_io.hpp"
+#include "acsroute/math/angles.hpp"
 
 namespace acsroute {
 namespace {
 using detail::JsonNumber;
 using detail::JsonVector;
-
-constexpr double kDeg = 180.0 / M_PI;
 
 }  // namespace
 
@@ -24,17 +23,18 @@ nlohmann::json FeasibilityJson(const Scenario& sc, const FeasibilityResult& r) {
   for (const Check& c : r.checks) {
     const Geodetic g = CartesianToGeodetic(sc.mission.earth.ellipsoid, c.worst_p_EoT_E);
     const bool have_point = c.worst_p_EoT_E.norm() > 0;
-    checks.push_back({{"name", c.name},
-                      {"value", JsonNumber(c.value)},
-                      {"limit", JsonNumber(c.limit)},
-                      {"unit", c.unit},
-                      {"margin", c.margin ? JsonNumber(*c.margin) : nlohmann::json()},
-                      {"passed", c.passed},
-                      {"hard", c.hard},
-                      {"worst_t_s", JsonNumber(c.worst_t)},
-                      {"worst_p", JsonNumber(c.worst_p)},
-                      {"worst_lat_deg", have_point ? JsonNumber(g.lat * kDeg) : nlohmann::json()},
-                      {"worst_lon_deg", have_point ? JsonNumber(g.lon * kDeg) : nlohmann::json()}});
+    checks.push_back(
+        {{"name", c.name},
+         {"value", JsonNumber(c.value)},
+         {"limit", JsonNumber(c.limit)},
+         {"unit", c.unit},
+         {"margin", c.margin ? JsonNumber(*c.margin) : nlohmann::json()},
+         {"passed", c.passed},
+         {"hard", c.hard},
+         {"worst_t_s", JsonNumber(c.worst_t)},
+         {"worst_p", JsonNumber(c.worst_p)},
+         {"worst_lat_deg", have_point ? JsonNumber(g.lat * kDegPerRad) : nlohmann::json()},
+         {"worst_lon_deg", have_point ? JsonNumber(g.lon * kDegPerRad) : nlohmann::json()}});
   }
   j["checks"] = checks;
   j["reasons"] = r.reasons;

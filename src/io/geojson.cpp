@@ -9,14 +9,13 @@
 
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/scenario.hpp"
+#include "acsroute/math/angles.hpp"
 
 namespace acsroute {
 
 using nlohmann::json;
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 std::string Join(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
@@ -61,7 +60,7 @@ LatLon ReadPosition(const json& p, const std::string& file, const std::string& p
     if (std::abs(lon) <= 90) found += " (GeoJSON positions are [longitude, latitude])";
     throw InputError(file, Index(path, 1), "a latitude in [-90, 90]", found);
   }
-  return {lat * kDeg, lon * kDeg};
+  return {lat * kRadPerDeg, lon * kRadPerDeg};
 }
 
 // A LineString geometry object at `path`.

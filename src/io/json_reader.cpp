@@ -12,13 +12,13 @@
 #include <sstream>
 #include <utility>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 
 using nlohmann::json;
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 // ---------------------------------------------------------------------------------------------
 // JSON text: syntax errors with line/column, duplicate keys.
@@ -255,10 +255,10 @@ std::optional<double> Section::OptionalNumber(std::string_view key, const Range&
   return Number(key, range);
 }
 double Section::Degrees(std::string_view key, const Range& range_deg) const {
-  return Number(key, range_deg) * kDeg;
+  return Number(key, range_deg) * kRadPerDeg;
 }
 double Section::Degrees(std::string_view key, const Range& range_deg, double fallback_deg) const {
-  return Number(key, range_deg, fallback_deg) * kDeg;
+  return Number(key, range_deg, fallback_deg) * kRadPerDeg;
 }
 
 bool Section::Bool(std::string_view key, bool fallback) const {

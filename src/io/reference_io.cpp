@@ -9,11 +9,11 @@
 #include "acsroute/io/atomic_file.hpp"
 #include "acsroute/io/csv.hpp"
 #include "acsroute/io/json_number.hpp"
+#include "acsroute/math/angles.hpp"
 
 namespace acsroute {
 namespace {
 using detail::JsonNumber;
-constexpr double kDeg = 180.0 / M_PI;
 }  // namespace
 
 std::array<double, 4> QuaternionWxyz(const Eigen::Matrix3d& R_XY) {
@@ -28,7 +28,7 @@ nlohmann::json ReferenceMaximaJson(const ReferenceSummary& s) {
           {"samples", s.samples},
           {"max_reference_rate_rad_s", JsonNumber(s.max_reference_rate)},
           {"max_reference_acceleration_rad_s2", JsonNumber(s.max_reference_acceleration)},
-          {"max_off_nadir_deg", JsonNumber(s.max_off_nadir * kDeg)},
+          {"max_off_nadir_deg", JsonNumber(s.max_off_nadir * kDegPerRad)},
           {"min_sin_zeta", JsonNumber(s.min_sin_zeta)}};
 }
 
@@ -69,8 +69,8 @@ std::string ReferenceSummaryText(const Scenario& sc, const ReferenceTrajectory& 
   out += fmt::format("span       {:.1f} s, {} samples, route length {:.1f} km\n", s.duration,
                      s.samples, s.route_length / 1e3);
   out += fmt::format("range      {:.1f} .. {:.1f} km\n", s.min_range / 1e3, s.max_range / 1e3);
-  out += fmt::format("off-nadir  max {:.2f} deg (limit {:.2f} deg)\n", s.max_off_nadir * kDeg,
-                     sc.mission.limits.max_off_nadir * kDeg);
+  out += fmt::format("off-nadir  max {:.2f} deg (limit {:.2f} deg)\n", s.max_off_nadir * kDegPerRad,
+                     sc.mission.limits.max_off_nadir * kDegPerRad);
   out += fmt::format("sin(zeta)  min {:.4f} (limit {:.4f})\n", s.min_sin_zeta,
                      sc.mission.limits.min_sin_zeta);
   out += fmt::format("rate       max |w_IR_R| {:.3e} rad/s, max |dw/dt| {:.3e} rad/s^2\n",
@@ -102,11 +102,13 @@ void WriteReferenceCsv(const std::filesystem::path& path, const Scenario& sc,
       for (double& c : q) c = -c;
     prev = q;
     std::vector<std::string> fields;
-    for (const double v : {s.t, s.p, g.lat * kDeg, g.lon * kDeg, q[0], q[1], q[2], q[3]})
+    for (const double v :
+         {s.t, s.p, g.lat * kDegPerRad, g.lon * kDegPerRad, q[0], q[1], q[2], q[3]})
       fields.push_back(CsvNumber(v));
     for (const Eigen::Vector3d* v : {&s.w_IR_R, &s.wdot_IR_R})
       for (int i = 0; i < 3; ++i) fields.push_back(CsvNumber((*v)[i]));
-    for (const double v : {s.range, s.off_nadir * kDeg, s.sin_zeta}) fields.push_back(CsvNumber(v));
+    for (const double v : {s.range, s.off_nadir * kDegPerRad, s.sin_zeta})
+      fields.push_back(CsvNumber(v));
     file.Write(CsvRow(fields));
   }
   file.Commit();

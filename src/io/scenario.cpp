@@ -15,6 +15,7 @@
 #include "acsroute/io/geojson.hpp"
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/json_reader.hpp"
+#include "acsroute/math/angles.hpp"
 #include "acsroute/models/controller.hpp"
 #include "acsroute/simulation/simulation.hpp"
 
@@ -23,8 +24,6 @@ namespace acsroute {
 using nlohmann::json;
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 // A number as the messages print it (shortest round-trip form).
 std::string Num(double v) { return fmt::format("{}", v); }
@@ -213,7 +212,7 @@ LatLon ReadLatLon(const json& v, const std::string& file, const std::string& pat
   }
   if (!Range::Closed(-180, 180).Contains(ll[1]))
     throw InputError(file, JsonPathIndex(path, 1), "a longitude in [-180, 180]", Num(ll[1]));
-  return {ll[0] * kDeg, ll[1] * kDeg};
+  return {ll[0] * kRadPerDeg, ll[1] * kRadPerDeg};
 }
 
 std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
@@ -244,9 +243,9 @@ std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
                                 Num(start_deg)),
                     Num(end_deg));
     try {
-      return std::make_shared<PaperRoute>(ell, alpha, k, l,
-                                          PaperRoute::ParameterAtLatitude(k, start_deg * kDeg),
-                                          PaperRoute::ParameterAtLatitude(k, end_deg * kDeg));
+      return std::make_shared<PaperRoute>(
+          ell, alpha, k, l, PaperRoute::ParameterAtLatitude(k, start_deg * kRadPerDeg),
+          PaperRoute::ParameterAtLatitude(k, end_deg * kRadPerDeg));
     } catch (const std::invalid_argument& e) {
       throw s.Detail("", e.what());
     }
@@ -420,7 +419,7 @@ SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels&
     const auto v = ReadNumbers(s->Get(key), s->file(), s->PathOf(key), 3, "a vector [1, 2, 3]");
     *out = scale * Eigen::Vector3d(v[0], v[1], v[2]);
   };
-  vec3("initial_attitude_error_deg", kDeg, &o.initial_attitude_error);
+  vec3("initial_attitude_error_deg", kRadPerDeg, &o.initial_attitude_error);
   vec3("initial_rate_error_rad_s", 1.0, &o.initial_rate_error);
   o.open_loop = s->Bool("open_loop", false);
   const std::string kind =

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "acsroute/io/atomic_file.hpp"
+#include "acsroute/math/angles.hpp"
 
 namespace acsroute {
 namespace {
@@ -455,7 +456,7 @@ std::string RenderSvgImpl(const Plot& plot, bool standalone) {
     // Equal-ish scaling: screen units per degree of latitude = per degree of longitude divided
     // by cos(mean latitude). Fit the height to the aspect within 200..560 px of SVG height,
     // widening the other axis where the height had to be clamped.
-    const double mid_lat = 0.5 * (y0 + y1) * M_PI / 180.0;
+    const double mid_lat = 0.5 * (y0 + y1) * kPi / 180.0;
     const double kx = std::max(0.1, std::cos(mid_lat));
     const double want = plot_w * (y1 - y0) / ((x1 - x0) * kx);
     const double chrome = title_h + legend_h + 50;

@@ -350,7 +350,7 @@ TEST(Guidance, LoaderAndValidateRejectTheSameBoundaryValues) {
         }},
        {"imaging", "step_s", O::kStepRange, [](O& o, double v) { o.step = v; }},
        {"limits", "max_off_nadir_deg", O::kMaxOffNadirDegRange,
-        [](O& o, double v) { o.max_off_nadir = v * M_PI / 180; }},
+        [](O& o, double v) { o.max_off_nadir = v * kPi / 180; }},
        {"limits", "min_sin_zeta", O::kMinSinZetaRange,
         [](O& o, double v) { o.min_sin_zeta = v; }}});
 }

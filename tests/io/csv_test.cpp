@@ -13,6 +13,8 @@
 #include <random>
 #include <string>
 
+#include "acsroute/math/angles.hpp"
+
 namespace acsroute {
 namespace {
 
@@ -65,7 +67,7 @@ TEST(Csv, NumbersRoundTrip) {
     EXPECT_EQ(std::strtod(s.c_str(), nullptr), v) << s;
     ++checked;
   }
-  for (const double v : {0.1, 1.0 / 3.0, M_PI, 1e300, 5e-324, 0.105402345678901234})
+  for (const double v : {0.1, 1.0 / 3.0, kPi, 1e300, 5e-324, 0.105402345678901234})
     EXPECT_EQ(std::strtod(CsvNumber(v).c_str(), nullptr), v);
   EXPECT_GT(checked, 19000);
 }
