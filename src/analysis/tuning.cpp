@@ -320,12 +320,18 @@ bool IsTorqueRow(const TuningProblem& pb, int k) {
 
 }  // namespace
 
+namespace {
+// Wheel j's name (WheelName, kept in the problem; "1".."N" for a problem built without names).
+std::string ProblemWheelName(const TuningProblem& problem, int j) {
+  return j < static_cast<int>(problem.wheel_names.size()) ? problem.wheel_names[j]
+                                                          : std::to_string(j + 1);
+}
+}  // namespace
+
 std::vector<std::string> ConstraintNames(const TuningProblem& problem) {
   std::vector<std::string> names = {"displacement", "dV_along", "dV_cross"};
   for (int j = 0; j < NumWheels(problem); ++j)
-    names.push_back("torque_" + (j < static_cast<int>(problem.wheel_names.size())
-                                     ? problem.wheel_names[j]
-                                     : std::to_string(j + 1)));
+    names.push_back("torque_" + ProblemWheelName(problem, j));
   for (const char* n : {"bandwidth", "zeta_min", "zeta_max"}) names.push_back(n);
   return names;
 }
@@ -968,8 +974,8 @@ TuningResult TuneGains(const TuningProblem& problem) {
         "no gains can meet the torque budget: the feed-forward along the reference alone needs "
         "{:.4g} N m on wheel {} against {:.4g} N m available (route infeasible for "
         "torque); the gains shown are the softest that would meet the targets with enough torque",
-        problem.feedforward_torque[ff_axis],
-        ConstraintNames(problem)[kFirstTorque + ff_axis].substr(7), problem.max_torque[ff_axis]);
+        problem.feedforward_torque[ff_axis], ProblemWheelName(problem, ff_axis),
+        problem.max_torque[ff_axis]);
     return res;
   }
   const std::string& which = problem.options.solver;

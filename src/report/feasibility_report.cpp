@@ -699,7 +699,8 @@ ReportSection PlotsSection(const Scenario& sc, const PipelineResult& r) {
   // Wheel-space views of the screen's body-axis demands.
   const WheelAssembly& wa = sc.mission.spacecraft.wheels;
   const int nw = wa.size();
-  const bool three_axis = nw == 3 && wa.axes_B.isApprox(Eigen::Matrix3d::Identity());
+  // The same rule as the check names (WheelName): axis letters only for the body-axis layout.
+  const bool three_axis = nw == 3 && WheelName(wa, 0) == "x";
   const FeasibilitySeries& fs = r.check.series;
   auto wheel_name = [&](int j) {
     return three_axis ? fmt::format("wheel {} ({})", j + 1, kAxisNames[j])
