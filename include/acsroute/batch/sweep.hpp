@@ -5,8 +5,8 @@
 /// independently, in parallel with OpenMP, one row each. A case that fails (its document, its
 /// scenario, its evaluation) becomes an error row with the message and the others go on.
 /// Results do not depend on the thread count: cases share nothing mutable (Ipopt's solver, the
-/// one shared resource, serialises itself, analysis/tuning.cpp). docs/batch.md, docs/gains.md.
-/// Layer: batch.
+/// one shared resource, serialises itself, analysis/tuning_ipopt.cpp). docs/batch.md,
+/// docs/gains.md. Layer: batch.
 
 #include <cstddef>
 #include <filesystem>
