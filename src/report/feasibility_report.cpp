@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <stdexcept>
 
 #include "acsroute/analysis/bounds.hpp"
@@ -550,6 +552,33 @@ ReportSection ConfirmationSection(const Scenario& sc, const PipelineResult& r) {
 
 // ---- plots ----------------------------------------------------------------------------------
 
+// A point (x, y) of a plot series, in the plot's units.
+struct PlotPoint {
+  double x, y;
+};
+// Point k of wheel j's series, or nothing where that row has no value for the wheel.
+using WheelPointFn = std::function<std::optional<PlotPoint>(int j, std::size_t k)>;
+
+// Per-wheel series of one quantity: solid "simulated" ones (k < n_simulated), then dashed
+// "required" ones of the screen (k < n_required), each in its wheel's palette colour; series
+// without a point are left out.
+void AddSimulatedAndRequired(Plot* p, int nw, const std::function<std::string(int)>& wheel_name,
+                             std::size_t n_simulated, const WheelPointFn& simulated,
+                             std::size_t n_required, const WheelPointFn& required) {
+  for (const bool dashed : {false, true})
+    for (int j = 0; j < nw; ++j) {
+      PlotSeries se{
+          wheel_name(j) + (dashed ? " required" : " simulated"), {}, {}, dashed, PaletteColour(j)};
+      const std::size_t n = dashed ? n_required : n_simulated;
+      for (std::size_t k = 0; k < n; ++k)
+        if (const std::optional<PlotPoint> q = (dashed ? required : simulated)(j, k)) {
+          se.x.push_back(q->x);
+          se.y.push_back(q->y);
+        }
+      if (!se.x.empty()) p->series.push_back(std::move(se));
+    }
+}
+
 void AddPlotOrSentence(ReportSection* s, Plot p, const std::string& missing) {
   if (HasData(p))
     s->blocks.push_back(std::move(p));
@@ -715,29 +744,24 @@ ReportSection PlotsSection(const Scenario& sc, const PipelineResult& r) {
     p.title = "Wheel motor torque against its limit";
     p.x_label = "time t [s]";
     p.y_label = "motor torque [N m]";
-    for (int j = 0; j < nw; ++j) {
-      // The motor torque is dh/dt; between two output rows the held command makes the
-      // difference quotient the mean torque of the interval, drawn at its midpoint.
-      PlotSeries se{wheel_name(j) + " simulated", {}, {}, false, PaletteColour(j)};
-      for (std::size_t k = 1; k < r.rows.size(); ++k) {
-        const double dt = r.rows[k].t - r.rows[k - 1].t;
-        if (!(dt > 0) || r.rows[k].h.size() != nw || r.rows[k - 1].h.size() != nw) continue;
-        se.x.push_back(0.5 * (r.rows[k].t + r.rows[k - 1].t));
-        se.y.push_back((r.rows[k].h[j] - r.rows[k - 1].h[j]) / dt);
-      }
-      if (!se.x.empty()) p.series.push_back(std::move(se));
-    }
-    for (int j = 0; j < nw; ++j) {
-      // The screen's motor torques: the simulation's least-norm distribution
-      // (CommandedWheelTorques).
-      PlotSeries se{wheel_name(j) + " required", {}, {}, true, PaletteColour(j)};
-      for (std::size_t k = 0; k < fs.t.size() && k < fs.motor_torque.size(); ++k) {
-        if (fs.motor_torque[k].size() != nw) continue;
-        se.x.push_back(fs.t[k]);
-        se.y.push_back(fs.motor_torque[k][j]);
-      }
-      if (!se.x.empty()) p.series.push_back(std::move(se));
-    }
+    // The motor torque is dh/dt; between two output rows the held command makes the difference
+    // quotient the mean torque of the interval, drawn at its midpoint. The required one is the
+    // screen's: the simulation's least-norm distribution (CommandedWheelTorques).
+    AddSimulatedAndRequired(
+        &p, nw, wheel_name, r.rows.size(),
+        [&](int j, std::size_t k) -> std::optional<PlotPoint> {
+          if (k == 0) return std::nullopt;
+          const double dt = r.rows[k].t - r.rows[k - 1].t;
+          if (!(dt > 0) || r.rows[k].h.size() != nw || r.rows[k - 1].h.size() != nw)
+            return std::nullopt;
+          return PlotPoint{0.5 * (r.rows[k].t + r.rows[k - 1].t),
+                           (r.rows[k].h[j] - r.rows[k - 1].h[j]) / dt};
+        },
+        std::min(fs.t.size(), fs.motor_torque.size()),
+        [&](int j, std::size_t k) -> std::optional<PlotPoint> {
+          if (fs.motor_torque[k].size() != nw) return std::nullopt;
+          return PlotPoint{fs.t[k], fs.motor_torque[k][j]};
+        });
     AddWheelLimits(&p, wa.max_torque, "limit", "N m", wa);
     p.caption =
         "Solid: simulated motor torque dh/dt per wheel (mean over each output interval); dashed: "
@@ -755,24 +779,17 @@ ReportSection PlotsSection(const Scenario& sc, const PipelineResult& r) {
     p.title = "Wheel momentum against its capacity";
     p.x_label = "time t [s]";
     p.y_label = "wheel momentum [N m s]";
-    for (int j = 0; j < nw; ++j) {
-      PlotSeries se{wheel_name(j) + " simulated", {}, {}, false, PaletteColour(j)};
-      for (const SimulationRow& row : r.rows)
-        if (row.h.size() == nw) {
-          se.x.push_back(row.t);
-          se.y.push_back(row.h[j]);
-        }
-      if (!se.x.empty()) p.series.push_back(std::move(se));
-    }
-    for (int j = 0; j < nw; ++j) {
-      PlotSeries se{wheel_name(j) + " required", {}, {}, true, PaletteColour(j)};
-      for (std::size_t k = 0; k < fs.t.size() && k < fs.wheel_momentum.size(); ++k) {
-        if (fs.wheel_momentum[k].size() != nw) continue;
-        se.x.push_back(fs.t[k]);
-        se.y.push_back(fs.wheel_momentum[k][j]);
-      }
-      if (!se.x.empty()) p.series.push_back(std::move(se));
-    }
+    AddSimulatedAndRequired(
+        &p, nw, wheel_name, r.rows.size(),
+        [&](int j, std::size_t k) -> std::optional<PlotPoint> {
+          if (r.rows[k].h.size() != nw) return std::nullopt;
+          return PlotPoint{r.rows[k].t, r.rows[k].h[j]};
+        },
+        std::min(fs.t.size(), fs.wheel_momentum.size()),
+        [&](int j, std::size_t k) -> std::optional<PlotPoint> {
+          if (fs.wheel_momentum[k].size() != nw) return std::nullopt;
+          return PlotPoint{fs.t[k], fs.wheel_momentum[k][j]};
+        });
     AddWheelLimits(&p, wa.max_momentum, "capacity", "N m s", wa);
     p.caption =
         "Solid: simulated wheel momenta; dashed: the momentum the screen requires along "
