@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "acsroute/analysis/tuning.hpp"
+#include "acsroute/math/check.hpp"
 #include "tuning_internal.hpp"
 
 namespace acsroute {
@@ -54,8 +55,8 @@ TuningProblem BuildTuningProblem(const MissionModel& mission, const ReferenceGen
   const double target_dV = mission.targets.max_image_velocity_error;
   const double required_margin = mission.targets.required_margin;
   options.Validate();
-  if (ref.samples.size() < 2)
-    throw std::invalid_argument("BuildTuningProblem: the reference has fewer than two samples");
+  // A contract of the caller (the pipeline synthesises at least the span's two ends).
+  ACSROUTE_CHECK_GE(ref.samples.size(), std::size_t{2});
   if (!(target_displacement > 0) || !(target_dV > 0) || !(required_margin >= 0))
     throw std::invalid_argument("BuildTuningProblem: targets must be > 0 and the margin >= 0");
   TuningProblem pb;

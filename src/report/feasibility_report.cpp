@@ -10,6 +10,7 @@
 
 #include "acsroute/analysis/bounds.hpp"
 #include "acsroute/math/angles.hpp"
+#include "acsroute/math/check.hpp"
 #include "acsroute/models/earth.hpp"
 
 namespace acsroute {
@@ -869,8 +870,7 @@ const std::vector<std::string>& FeasibilityReportPlotIds() {
 }
 
 ReportDocument BuildFeasibilityReport(const Scenario& sc, const PipelineResult& r) {
-  if (!sc.mission.route)
-    throw std::invalid_argument("BuildFeasibilityReport: the scenario has no route");
+  ACSROUTE_THROW_UNLESS(sc.mission.route != nullptr);  // every loaded scenario has one
   ReportDocument d;
   d.title = "Route imaging feasibility: " + sc.name;
   d.subtitle = sc.mission.route->Describe();

@@ -120,6 +120,22 @@ TuningProblem Problem(const Scenario& sc, const PipelineOptions& po = {}) {
   return *r.problem;
 }
 
+TEST(TuningProblem, AOneSampleReferenceIsAContractViolationThatPrintsTheCount) {
+  const Scenario sc = LoadScenario(kSrc + "/scenarios/paper-l1000.json");
+  const ReferenceGenerator gen = sc.reference_generator();
+  ReferenceTrajectory ref = SynthesizeReference(gen, sc.reference_options());
+  const FeasibilityResult screen =
+      CheckFeasibility(gen, ref, sc.reference_options(), sc.mission.spacecraft,
+                       sc.mission.disturbances, FeasibilityOptions{});
+  ref.samples.resize(1);
+  try {
+    BuildTuningProblem(sc.mission, gen, ref, screen, sc.tuning);
+    FAIL() << "no throw";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("ref.samples.size() = 1"), std::string::npos) << e.what();
+  }
+}
+
 TEST(TuningProblem, EnvelopeIsTheSafetyFactorTimesTheSumOfItsParts) {
   const Scenario sc = LoadScenario(kSrc + "/scenarios/paper-l1000.json");
   const TuningProblem pb = Problem(sc);

@@ -124,8 +124,8 @@ struct TuningProblem {
 /// Builds the problem from the mission (spacecraft and its wheel assembly, disturbances,
 /// controller implementation, pointing and blur targets), the run's reference and the
 /// feasibility screen of that same reference (its series: torque, disturbance). Throws
-/// std::invalid_argument on a reference with fewer than two samples, non-positive targets or
-/// invalid options.
+/// std::invalid_argument on non-positive targets or invalid options, and std::logic_error
+/// (ACSROUTE_CHECK_GE) on a reference with fewer than two samples.
 TuningProblem BuildTuningProblem(const MissionModel& mission, const ReferenceGenerator& gen,
                                  const ReferenceTrajectory& ref, const FeasibilityResult& screen,
                                  const TuningOptions& options);
