@@ -17,6 +17,7 @@
 #include "acsroute/io/json_number.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
+#include "acsroute/report/report.hpp"
 
 namespace acsroute {
 namespace {
@@ -269,38 +270,51 @@ std::string GainTableCsv(const Sweep& sw, const std::vector<GainRow>& rows) {
   return out;
 }
 
-std::string GainTableMarkdown(const Sweep& sw, const std::vector<GainRow>& rows) {
-  auto esc = [](std::string s) {
-    std::string o;
-    for (char c : s) o += c == '|' ? std::string("\\|") : std::string(1, c);
-    return o;
-  };
-  std::string out = fmt::format("# Gain table: {}\n\n{} cells{}.\n\n", esc(sw.file), rows.size(),
-                                sw.confirm ? ", each confirmed by simulation" : "");
-  out += "| cell |";
-  for (const SweepAxis& a : sw.axes) out += fmt::format(" {} |", esc(a.name));
-  out +=
-      " verdict | k_a [N m] | k_ω [N m s] | ω_n [rad/s] | ζ | pred. disp. [m] | pred. dV2/dV3 "
-      "[m/s] | binding | agree | sim. disp. [m] | sim. dV2/dV3 [m/s] | note |\n|";
-  for (std::size_t k = 0; k < sw.axes.size() + 13; ++k) out += " --- |";
-  out += "\n";
+ReportDocument GainTableDocument(const Sweep& sw, const std::vector<GainRow>& rows) {
+  ReportDocument d;
+  d.title = "Gain table: " + sw.file;
+  ReportSection s{"cells", "Cells", {}};
+  s.blocks.push_back(ReportParagraph{
+      fmt::format("{} cells{}.", rows.size(), sw.confirm ? ", each confirmed by simulation" : ""),
+      ReportStatus::kNone});
+  ReportTable t;
+  t.header = {"cell"};
+  for (const SweepAxis& a : sw.axes) t.header.push_back(a.name);
+  for (const char* h :
+       {"verdict", "k_a [N m]", "k_ω [N m s]", "ω_n [rad/s]", "ζ", "pred. disp. [m]",
+        "pred. dV2/dV3 [m/s]", "binding", "agree", "sim. disp. [m]", "sim. dV2/dV3 [m/s]", "note"})
+    t.header.emplace_back(h);
   auto g = [](double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-"); };
+  auto range = [&](double lo, double hi) {
+    return std::isfinite(lo) || std::isfinite(hi) ? g(lo) + "-" + g(hi) : std::string("-");
+  };
   for (const GainRow& r : rows) {
-    out += fmt::format("| {} |", r.index);
-    for (const std::string& l : r.labels) out += fmt::format(" {} |", esc(l));
-    out += fmt::format(
-        " {} | {} | {} | {}-{} | {}-{} | {} | {} / {} | {} | {} | {} | {} / {} | {} |\n",
-        r.ok ? r.verdict : "error", g(r.k_a), g(r.k_omega), g(r.w_n_min), g(r.w_n_max),
-        g(r.zeta_min), g(r.zeta_max), g(r.pred_displacement), g(r.pred_dV_along),
-        g(r.pred_dV_cross), esc(r.binding),
-        r.ok && std::isfinite(r.k_a) ? (r.solvers_agree ? "yes" : "**NO**") : "-",
-        g(r.sim_displacement), g(r.sim_dV_along), g(r.sim_dV_cross),
-        esc(!r.error.empty() ? r.error
-                             : (std::isfinite(r.sim_displacement) && !r.sim_within_bounds
-                                    ? "simulated above a bound"
-                                    : "")));
+    std::vector<std::string> row = {std::to_string(r.index)};
+    row.insert(row.end(), r.labels.begin(), r.labels.end());
+    const bool have_gains = r.ok && std::isfinite(r.k_a);
+    const std::string note = !r.error.empty() ? r.error
+                             : std::isfinite(r.sim_displacement) && !r.sim_within_bounds
+                                 ? "simulated above a bound"
+                                 : "";
+    for (std::string cell :
+         {r.ok ? r.verdict : std::string("error"), g(r.k_a), g(r.k_omega),
+          range(r.w_n_min, r.w_n_max), range(r.zeta_min, r.zeta_max), g(r.pred_displacement),
+          g(r.pred_dV_along) + " / " + g(r.pred_dV_cross), r.binding,
+          std::string(have_gains ? (r.solvers_agree ? "yes" : "NO") : "-"), g(r.sim_displacement),
+          g(r.sim_dV_along) + " / " + g(r.sim_dV_cross), note})
+      row.push_back(std::move(cell));
+    t.rows.push_back(std::move(row));
+    t.row_status.push_back(!r.ok || (have_gains && !r.solvers_agree) ? ReportStatus::kFail
+                                                                     : ReportStatus::kNone);
   }
-  return out;
+  s.blocks.push_back(std::move(t));
+  d.sections.push_back(std::move(s));
+  return d;
+}
+
+std::string GainTableMarkdown(const Sweep& sw, const std::vector<GainRow>& rows) {
+  // No plots: nothing is written beside the text.
+  return RenderMarkdown(GainTableDocument(sw, rows), {}, "");
 }
 
 json GainTableJson(const Sweep& sw, const std::vector<GainRow>& rows) {

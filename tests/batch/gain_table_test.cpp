@@ -140,5 +140,38 @@ TEST(GainTable, ShippedExampleSweepLoads) {
   EXPECT_TRUE(sw.confirm);
 }
 
+TEST(GainTable, MarkdownIsTheReportDocumentsTableWithEveryCellEscaped) {
+  Sweep sw;
+  sw.file = "sweep|1.json";
+  sw.confirm = false;
+  sw.axes = {SweepAxis{"safety_factor", {"a|b"}, {nlohmann::json::object()}}};
+  GainRow ok;
+  ok.labels = {"a|b"};
+  ok.ok = true;
+  ok.verdict = "feasible";
+  ok.k_a = 0.10540185609837376;
+  ok.k_omega = 0.9512528721360128;
+  ok.solvers_agree = false;
+  GainRow bad;
+  bad.index = 1;
+  bad.labels = {"c"};
+  bad.error = "cell 1: x_y: expected a number";
+  const std::string md = GainTableMarkdown(sw, {ok, bad});
+  // Title and cells through EscapeMarkdown: '|' and '_' escaped, numbers to 4 digits, '-' where
+  // not applicable (a range of two such: one '-'), disagreeing solvers as NO.
+  EXPECT_NE(md.find("# Gain table: sweep\\|1.json\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0 | a\\|b | feasible | 0.1054 | 0.9513 | - | - | - | - / - |  | NO | - | - "
+                    "/ - |  |\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 1 | c | error | - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("cell 1: x\\_y: expected a number |"), std::string::npos) << md;
+  // Header row, separator, one line per row.
+  std::size_t table_lines = 0;
+  for (std::size_t p = md.find("\n|"); p != std::string::npos; p = md.find("\n|", p + 1))
+    ++table_lines;
+  EXPECT_EQ(table_lines, 4u);
+}
+
 }  // namespace
 }  // namespace acsroute

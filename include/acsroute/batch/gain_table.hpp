@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "acsroute/report/report.hpp"
+
 namespace acsroute {
 
 /// One axis of the sweep: a name and its values, each a label and the JSON merge patch (RFC 7386)
@@ -67,8 +69,11 @@ std::vector<GainRow> RunGainTable(const Sweep& sweep, int threads = 0,
 /// applicable): header "cell", the axis names, then the columns of docs/gains.md with units in
 /// their names; one line per row.
 std::string GainTableCsv(const Sweep& sweep, const std::vector<GainRow>& rows);
-/// The table as Markdown for reading (4 significant digits, ranges min-max, '-' where not
-/// applicable).
+/// The table as a report document (one section, one table; 4 significant digits, ranges
+/// min-max, '-' where not applicable, rows of failed cells or disagreeing solvers marked kFail),
+/// for the report renderers (report.hpp).
+ReportDocument GainTableDocument(const Sweep& sweep, const std::vector<GainRow>& rows);
+/// GainTableDocument rendered as Markdown (RenderMarkdown).
 std::string GainTableMarkdown(const Sweep& sweep, const std::vector<GainRow>& rows);
 /// The table as a JSON array: per row "cell", "inputs" (axis name -> label) and the CSV columns
 /// as keys (numbers at full precision, null where not applicable; flags as booleans).
