@@ -4,12 +4,10 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "acsroute/analysis/feasibility.hpp"
 #include "acsroute/batch/sweep.hpp"
@@ -76,14 +74,20 @@ CandidateEvaluator PipelineEvaluator(const PipelineOptions& pipeline_options,
   if (report_dir) options.keep_series = true;  // the report plots the simulated series
   return [options, report_dir](const Scenario& sc, const BatchCandidate& candidate) {
     const PipelineResult r = RunPipeline(sc, options);
+    BatchRow row;
     if (report_dir) {
       const ReportDocument doc = BuildFeasibilityReport(sc, r);
       const std::filesystem::path stem =
           *report_dir / ReportFileStem(candidate.id, candidate.index);
-      WriteHtmlReport(doc, stem.string() + ".html");
-      WriteMarkdownReport(doc, stem.string() + ".md");
+      // A failed write is the run's failure, not the candidate's: kept apart from `error` so
+      // that the candidate is not recorded as an error row that --resume would skip.
+      try {
+        WriteHtmlReport(doc, stem.string() + ".html");
+        WriteMarkdownReport(doc, stem.string() + ".md");
+      } catch (const std::exception& e) {
+        row.write_failure = e.what();
+      }
     }
-    BatchRow row;
     row.verdict = VerdictName(r.verdict);
     row.reasons = r.reasons;
     FillMargins(row, r.check.checks);
@@ -146,33 +150,6 @@ BatchRow EvaluateCandidate(const BatchCandidate& candidate, const std::filesyste
   return error ? ErrorRow(candidate, *error) : FinishRow(candidate, std::move(row));
 }
 
-namespace {
-
-// Reads an existing results.jsonl for --resume: rows by id (the first line of an id wins). A
-// last line without its newline is what a killed run leaves: it is cut off the file, so the
-// candidate is recomputed and appended cleanly.
-std::map<std::string, BatchRow> ReadResults(const std::filesystem::path& path) {
-  std::map<std::string, BatchRow> out;
-  const std::string text = ReadTextFile(path);
-  std::size_t pos = 0;
-  for (std::size_t line_no = 1; pos < text.size(); ++line_no) {
-    const std::size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) {
-      std::filesystem::resize_file(path, pos);
-      break;
-    }
-    const std::string line = text.substr(pos, nl - pos);
-    const std::string where = fmt::format("{}:line {}", path.string(), line_no);
-    pos = nl + 1;
-    if (line.find_first_not_of(" \t\r\n") == std::string::npos) continue;
-    BatchRow row = BatchRowFromJson(ParseJsonText(line, where), where);
-    out.emplace(row.id, std::move(row));
-  }
-  return out;
-}
-
-}  // namespace
-
 BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir,
                       const CandidateEvaluator& evaluate, const BatchOptions& options) {
   const std::filesystem::path& dir = options.out_dir;
@@ -180,14 +157,11 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
     throw InputError::Detail(dir.string(), "", "cannot create the output directory");
-  const std::filesystem::path results = dir / "results.jsonl";
-  const bool exists = std::filesystem::exists(results);
-  if (exists && !options.resume)
-    throw InputError::Detail(results.string(), "",
-                             "already exists: pass --resume to continue it, or choose another "
-                             "--out");
-  std::map<std::string, BatchRow> done;
-  if (exists) done = ReadResults(results);
+  // The lock first: the resume read, the repair and every write below assume one writer.
+  auto lock = std::make_shared<const OutputDirectoryLock>(dir);
+  const std::filesystem::path results_path = dir / "results.jsonl";
+  ResultsFile results(results_path, options.resume, options.notice);
+  std::map<std::string, BatchRow>& done = results.rows();
 
   BatchOutcome outcome;
   std::vector<const BatchCandidate*> todo;
@@ -201,12 +175,6 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
     }
   }
 
-  // Appended, not replaced: results.jsonl is the record of every run that --resume continues.
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(results.c_str(), "ab"),
-                                                    &std::fclose);
-  if (!f)
-    throw InputError::Detail(results.string(), "",
-                             fmt::format("cannot open file for writing: {}", std::strerror(errno)));
   {
     ProgressBar bar("batch", todo.size(), options.progress);
     SweepTask<BatchRow> task;
@@ -218,15 +186,16 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
       return FinishRow(*todo[k], evaluate(sc, *todo[k]));
     };
     task.error_row = [&](std::size_t k, const std::string& m) { return ErrorRow(*todo[k], m); };
-    // Each line is flushed the moment its candidate finishes, in completion order, so a killed
-    // batch loses only the candidates in flight.
+    // Each line is written and synced the moment its candidate finishes, in completion order,
+    // so a killed batch loses only the candidates in flight. A failed write throws: the sweep
+    // starts no candidate after it and records none of those in flight.
     task.on_finished = [&](std::size_t, const BatchRow& row) {
-      const std::string line =
-          BatchRowJson(row).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
-      if (std::fwrite(line.data(), 1, line.size(), f.get()) != line.size() ||
-          std::fflush(f.get()) != 0)
-        throw InputError::Detail(results.string(), "",
-                                 fmt::format("write failed: {}", std::strerror(errno)));
+      if (!row.write_failure.empty())
+        throw std::runtime_error(fmt::format(
+            "{}; the batch stopped before recording this candidate: run again with --resume to "
+            "continue",
+            row.write_failure));
+      results.Append(BatchRowJson(row).dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
       bar.Advance();
     };
     task.deliver = [&](std::size_t, BatchRow&& row) {
@@ -235,10 +204,6 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
     };
     RunSweep(task);
   }
-  // The close reports deferred write errors; the unique_ptr only closes on an exception.
-  if (std::fclose(f.release()) != 0)
-    throw InputError::Detail(results.string(), "",
-                             fmt::format("write failed: {}", std::strerror(errno)));
 
   SortBatchRows(outcome.rows);
   for (const BatchRow& r : outcome.rows) {
@@ -252,6 +217,7 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
       ++outcome.infeasible;
   }
   WriteFileAtomic(dir / "summary.csv", BatchSummaryCsv(outcome.rows));
+  outcome.lock = std::move(lock);
   return outcome;
 }
 

@@ -1,8 +1,14 @@
 // The outputs of `acsroute batch` (docs/batch.md "Outputs"): a results.jsonl line per candidate
-// (and back, for --resume) and the sorted summary.csv.
+// (and back, for --resume), the crash-safe results.jsonl file itself (docs/outputs-safety.md)
+// and the sorted summary.csv.
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
 #include <utility>
 
 #include "acsroute/batch/batch.hpp"
@@ -113,6 +119,164 @@ void StripTimings(json& j) {
   } else if (j.is_array()) {
     for (json& v : j) StripTimings(v);
   }
+}
+
+namespace {
+
+// open() and friends retried on EINTR (a signal during a slow write on NFS, say).
+template <class F>
+auto Retry(F f) {
+  decltype(f()) r;
+  do {
+    r = f();
+  } while (r < 0 && errno == EINTR);
+  return r;
+}
+
+// The whole file from offset 0, through the descriptor already opened (no second open that a
+// rename could redirect).
+std::string ReadAll(int fd, const std::string& name) {
+  std::string text;
+  char buf[64 * 1024];
+  for (;;) {
+    const ssize_t n =
+        Retry([&] { return ::pread(fd, buf, sizeof buf, static_cast<off_t>(text.size())); });
+    if (n < 0)
+      throw InputError::Detail(name, "", fmt::format("cannot read file: {}", std::strerror(errno)));
+    if (n == 0) return text;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+}
+
+bool Blank(std::string_view line) { return line.find_first_not_of(" \t\r") == line.npos; }
+
+}  // namespace
+
+ResultsFile::ResultsFile(std::filesystem::path path, bool resume,
+                         const std::function<void(const std::string&)>& notice)
+    : path_(std::move(path)) {
+  const std::string name = path_.string();
+  // O_NOFOLLOW: a symlink at results.jsonl is refused, never appended through. Without
+  // --resume, O_EXCL makes "does it exist?" and "create it" one step.
+  const int flags = O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | (resume ? 0 : O_EXCL);
+  fd_ = Retry([&] { return ::open(path_.c_str(), flags, 0666); });
+  if (fd_ < 0 && errno == EEXIST)
+    throw InputError::Detail(name, "",
+                             "already exists: pass --resume to continue it, or choose another "
+                             "--out");
+  if (fd_ < 0)
+    throw InputError::Detail(name, "",
+                             fmt::format("cannot open file for writing: {}", std::strerror(errno)));
+  try {
+    const std::string text = ReadAll(fd_, name);
+    // Complete lines: [begin, end) without the newline. What follows the last newline is a
+    // torn tail.
+    struct Line {
+      std::size_t begin, end, number;
+    };
+    std::vector<Line> lines;
+    std::size_t pos = 0, number = 1;
+    for (std::size_t nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1, ++number)
+      lines.push_back({pos, nl, number});
+    std::size_t keep = pos;  // bytes kept: up to the last complete line
+    if (pos < text.size() && notice)
+      notice(fmt::format(
+          "{}: dropped an incomplete last line (line {}: {} bytes without a newline, left by an "
+          "interrupted run); its candidate is computed again",
+          name, number, text.size() - pos));
+    // The last non-blank complete line may be a torn write glued to a later one, or cut by a
+    // power cut at a newline inside a string: dropped if it does not read. Any earlier bad line
+    // is not a torn tail and stops the run.
+    std::size_t last = lines.size();
+    while (last > 0 && Blank(std::string_view(text).substr(
+                           lines[last - 1].begin, lines[last - 1].end - lines[last - 1].begin)))
+      --last;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const Line& l = lines[i];
+      const std::string line = text.substr(l.begin, l.end - l.begin);
+      if (Blank(line)) continue;
+      const std::string where = fmt::format("{}:line {}", name, l.number);
+      if (i + 1 < last) {
+        BatchRow row = BatchRowFromJson(ParseJsonText(line, where), where);
+        rows_.emplace(row.id, std::move(row));
+        ++lines_;
+        continue;
+      }
+      try {
+        BatchRow row = BatchRowFromJson(ParseJsonText(line, where), where);
+        rows_.emplace(row.id, std::move(row));
+        ++lines_;
+      } catch (const std::exception& e) {
+        std::string reason = e.what();
+        if (reason.rfind(where + ": ", 0) == 0) reason.erase(0, where.size() + 2);
+        if (notice)
+          notice(fmt::format(
+              "{}: dropped the last line, which does not read as a result ({}); its candidate is "
+              "computed again",
+              where, reason));
+        keep = l.begin;
+        break;
+      }
+    }
+    if (keep < text.size()) {
+      if (Retry([&] { return ::ftruncate(fd_, static_cast<off_t>(keep)); }) != 0 ||
+          ::fdatasync(fd_) != 0)
+        throw InputError::Detail(
+            name, "", fmt::format("cannot cut off the torn last line: {}", std::strerror(errno)));
+    }
+    good_length_ = static_cast<long long>(keep);
+    if (text.empty()) {
+      // A new file: its directory entry is made durable once, so that the lines synced later
+      // are not in a file a power cut forgets.
+      const std::filesystem::path dir = path_.has_parent_path() ? path_.parent_path() : ".";
+      const int dfd =
+          Retry([&] { return ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); });
+      if (dfd >= 0) {
+        ::fsync(dfd);  // best effort: some file systems refuse fsync on a directory
+        ::close(dfd);
+      }
+    }
+  } catch (...) {
+    ::close(fd_);
+    throw;
+  }
+}
+
+ResultsFile::~ResultsFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void ResultsFile::Append(const std::string& line) {
+  // One write() loop at the known end: a short write is continued, a failed one cut back.
+  std::size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = Retry([&] {
+      return ::pwrite(fd_, line.data() + done, line.size() - done,
+                      static_cast<off_t>(good_length_ + static_cast<long long>(done)));
+    });
+    if (n < 0) FailWrite(errno);
+    if (n == 0) FailWrite(ENOSPC);  // no progress and no error: treat as a full disk
+    done += static_cast<std::size_t>(n);
+  }
+  // The line is reported done only once it is on the disk (the fsync policy of
+  // docs/outputs-safety.md): a failure here means it may not be, so it is cut off too.
+  if (Retry([&] { return ::fdatasync(fd_); }) != 0 && errno != EINVAL) FailWrite(errno);
+  good_length_ += static_cast<long long>(line.size());
+  ++lines_;
+}
+
+void ResultsFile::FailWrite(int error) {
+  std::string message = fmt::format("{}: write failed: {}", path_.string(), std::strerror(error));
+  if (Retry([&] { return ::ftruncate(fd_, static_cast<off_t>(good_length_)); }) == 0)
+    message += fmt::format(
+        "; the file ends at its last complete line ({} results): run again with --resume to "
+        "continue",
+        lines_);
+  else
+    message +=
+        fmt::format("; cutting the torn line off failed too ({}): --resume drops it and continues",
+                    std::strerror(errno));
+  throw std::runtime_error(message);
 }
 
 namespace {

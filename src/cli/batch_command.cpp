@@ -39,6 +39,7 @@ int RunBatch(const BatchOptions& opt) {
   bo.shard = ParseShard(opt.shard);
   bo.resume = opt.resume;
   bo.progress = ProgressBar::StderrIsTerminal();
+  bo.notice = [](const std::string& message) { fmt::print(stderr, "note: {}\n", message); };
   const std::optional<std::filesystem::path> base =
       opt.base.empty() ? std::nullopt : std::optional<std::filesystem::path>(opt.base);
   const RouteSet set = ReadRouteSet(opt.routes, base);
@@ -58,6 +59,7 @@ int RunBatch(const BatchOptions& opt) {
   }
   const CandidateEvaluator evaluate =
       opt.check_only ? CheckOnlyEvaluator() : PipelineEvaluator(po, report_dir);
+  // `r` holds the lock on --out until the end, so the batch report is written under it too.
   const BatchOutcome r = acsroute::RunBatch(set, base_dir, evaluate, bo);
   fmt::print(
       "batch: {} candidates ({} computed, {} resumed): {} feasible, {} infeasible, {} "

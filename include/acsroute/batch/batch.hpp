@@ -12,11 +12,14 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "acsroute/io/output_lock.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
 
@@ -92,6 +95,11 @@ struct BatchRow {
   std::optional<double> saturated_fraction;          ///< [-] simulated
   /// The evaluator's full JSON (the pipeline result) without wall-clock timings.
   nlohmann::json detail;
+  /// Not part of results.jsonl: an output of the candidate itself (its report) could not be
+  /// written. RunBatch then stops at this candidate without recording it, as for a failed
+  /// results.jsonl write, so that --resume computes it again (a disk full is not a property
+  /// of the candidate).
+  std::string write_failure;
 };
 
 /// The results.jsonl object: id, index, status ("ok"/"error"), verdict, error (null or text),
@@ -124,7 +132,7 @@ CandidateEvaluator CheckOnlyEvaluator();
 /// verdict with reasons, not an error row.
 /// With `report_dir`, also writes each candidate's report (BuildFeasibilityReport, with the
 /// simulated series kept) to report_dir / (ReportFileStem(id, index) + ".html" and ".md"); a
-/// write failure makes the candidate an error row.
+/// write failure is recorded in the row's `write_failure` (RunBatch stops there).
 CandidateEvaluator PipelineEvaluator(const PipelineOptions& options,
                                      const std::optional<std::filesystem::path>& report_dir = {});
 
@@ -152,12 +160,57 @@ void SortBatchRows(std::vector<BatchRow>& rows);
 /// quoted (RFC 4180), numbers in shortest round-trip form.
 std::string BatchSummaryCsv(const std::vector<BatchRow>& rows);
 
+/// DIR/results.jsonl as RunBatch writes it: append-only, one complete line per candidate,
+/// ending at its last complete line after any failure (docs/outputs-safety.md). Open it only
+/// under the output directory's lock (OutputDirectoryLock): it assumes a single writer.
+///
+/// Each line goes out in one write() loop at the file's known good length, then fdatasync(), so
+/// a line reported written survives a crash of the machine too. If a write (or the sync) fails,
+/// the file is cut back (ftruncate) to the last complete line before the error is thrown.
+class ResultsFile {
+ public:
+  /// Opens `path`. Without `resume` the file is created exclusively (O_EXCL, no symlink
+  /// followed): an existing one throws InputError "PATH: already exists: pass --resume to
+  /// continue it, or choose another --out". With `resume` an existing file is read (rows(), the
+  /// first line of an id wins) and a torn tail repaired: an incomplete last line (no newline:
+  /// a killed run, a power cut) and a last line that does not parse (a torn write glued to a
+  /// later one) are cut off the file, each with a message to `notice`, so their candidates are
+  /// computed again; an unreadable line before the last throws InputError naming
+  /// "PATH:line N". Other failures throw InputError "PATH: cannot open file ...: REASON".
+  ResultsFile(std::filesystem::path path, bool resume,
+              const std::function<void(const std::string&)>& notice = {});
+  ~ResultsFile();
+  ResultsFile(const ResultsFile&) = delete;
+  ResultsFile& operator=(const ResultsFile&) = delete;
+
+  /// Appends `line` (one results.jsonl line, ending in '\n'). On failure cuts the file back to
+  /// its previous length and throws std::runtime_error "PATH: write failed: REASON; the file
+  /// ends at its last complete line (N results): run again with --resume to continue".
+  void Append(const std::string& line);
+  /// The rows read on resume, by id.
+  std::map<std::string, BatchRow>& rows() { return rows_; }
+  /// Complete lines in the file (read on resume + appended).
+  std::size_t lines() const { return lines_; }
+
+ private:
+  [[noreturn]] void FailWrite(int error);
+
+  std::filesystem::path path_;
+  int fd_ = -1;
+  long long good_length_ = 0;  // bytes up to and including the last complete line
+  std::size_t lines_ = 0;
+  std::map<std::string, BatchRow> rows_;
+};
+
 struct BatchOptions {
   std::filesystem::path out_dir = "batch-out";  ///< created if missing
   int threads = 0;                              ///< 0: OpenMP's default (OMP_NUM_THREADS / cores)
   Shard shard;
   bool resume = false;    ///< continue DIR/results.jsonl, skipping the ids already there
   bool progress = false;  ///< draw a progress bar on stderr
+  /// Receives what the run wants the user to know but is not an error (the repair of a torn
+  /// results.jsonl on resume). None: nothing is reported.
+  std::function<void(const std::string&)> notice;
 };
 
 struct BatchOutcome {
@@ -165,16 +218,20 @@ struct BatchOutcome {
   std::size_t computed = 0;    ///< evaluated in this run
   std::size_t resumed = 0;     ///< taken from an existing results.jsonl
   std::size_t feasible = 0, infeasible = 0, geometry = 0, errors = 0;
+  /// The lock on the output directory, held as long as this outcome (or a copy) lives, so that
+  /// what the caller writes into DIR afterwards (the batch report) is covered by it too.
+  std::shared_ptr<const OutputDirectoryLock> lock;
 };
 
-/// Runs the batch: selects the shard, reads DIR/results.jsonl when resuming (a truncated last
-/// line of a killed run is cut off and recomputed; any other bad line is an InputError), refuses
-/// an existing results.jsonl without `resume`, evaluates the rest with the sweep engine
-/// (RunSweep) appending one line per candidate as it finishes (one at a time, flushed), then
-/// writes DIR/summary.csv atomically (WriteFileAtomic). `base_dir` resolves the candidates'
-/// relative route files. Throws InputError for output-directory and results.jsonl problems (a
-/// write failure stops the run once the candidates in flight are done), std::runtime_error if
-/// the summary cannot be written.
+/// Runs the batch: locks DIR (OutputDirectoryLock: a second writer is refused, held until the
+/// outcome is destroyed), selects the shard, opens DIR/results.jsonl (ResultsFile: refused if
+/// it exists without `resume`; read and its torn tail repaired with it), evaluates the rest with
+/// the sweep engine (RunSweep) appending one line per candidate as it finishes (one at a time,
+/// synced), then writes DIR/summary.csv atomically (WriteFileAtomic). `base_dir` resolves the
+/// candidates' relative route files. Throws InputError for results.jsonl problems on opening,
+/// std::runtime_error when DIR is locked by another process, and at the first failed write
+/// (of results.jsonl, a candidate's report, the summary): no candidate starts after it, the
+/// ones in flight are not recorded, and results.jsonl ends at its last complete line.
 BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir,
                       const CandidateEvaluator& evaluate, const BatchOptions& options);
 
