@@ -6,7 +6,7 @@
 
 #include <cmath>
 #include <map>
-#include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "acsroute/analysis/feasibility.hpp"
@@ -150,15 +150,24 @@ BatchRow EvaluateCandidate(const BatchCandidate& candidate, const std::filesyste
   return error ? ErrorRow(candidate, *error) : FinishRow(candidate, std::move(row));
 }
 
-BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir,
-                      const CandidateEvaluator& evaluate, const BatchOptions& options) {
-  const std::filesystem::path& dir = options.out_dir;
+OutputDirectoryLock LockBatchOutput(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
     throw InputError::Detail(dir.string(), "", "cannot create the output directory");
+  return OutputDirectoryLock(dir);
+}
+
+BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir,
+                      const CandidateEvaluator& evaluate, const BatchOptions& options) {
+  const std::filesystem::path& dir = options.out_dir;
   // The lock first: the resume read, the repair and every write below assume one writer.
-  auto lock = std::make_shared<const OutputDirectoryLock>(dir);
+  std::optional<OutputDirectoryLock> own_lock;
+  if (!options.lock)
+    own_lock.emplace(LockBatchOutput(dir));
+  else if (options.lock->directory() != dir)
+    throw std::logic_error(fmt::format("RunBatch: the lock given is on {}, not on --out {}",
+                                       options.lock->directory().string(), dir.string()));
   const std::filesystem::path results_path = dir / "results.jsonl";
   ResultsFile results(results_path, options.resume, options.notice);
   std::map<std::string, BatchRow>& done = results.rows();
@@ -204,6 +213,8 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
     };
     RunSweep(task);
   }
+  // Every line on the disk before the summary says the run is complete.
+  results.Sync();
 
   SortBatchRows(outcome.rows);
   for (const BatchRow& r : outcome.rows) {
@@ -217,7 +228,6 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
       ++outcome.infeasible;
   }
   WriteFileAtomic(dir / "summary.csv", BatchSummaryCsv(outcome.rows));
-  outcome.lock = std::move(lock);
   return outcome;
 }
 

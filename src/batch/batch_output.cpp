@@ -3,10 +3,12 @@
 // and the sorted summary.csv.
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
@@ -168,6 +170,10 @@ ResultsFile::ResultsFile(std::filesystem::path path, bool resume,
     throw InputError::Detail(name, "",
                              fmt::format("cannot open file for writing: {}", std::strerror(errno)));
   try {
+    // A FIFO or a device there would block the read or take the lines elsewhere.
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode))
+      throw InputError::Detail(name, "", "cannot open file for writing: not a regular file");
     const std::string text = ReadAll(fd_, name);
     // Complete lines: [begin, end) without the newline. What follows the last newline is a
     // torn tail.
@@ -179,8 +185,11 @@ ResultsFile::ResultsFile(std::filesystem::path path, bool resume,
     for (std::size_t nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1, ++number)
       lines.push_back({pos, nl, number});
     std::size_t keep = pos;  // bytes kept: up to the last complete line
-    if (pos < text.size() && notice)
-      notice(fmt::format(
+    // Reported once the repair is done: a bad line further up stops the run with the file as
+    // it was.
+    std::vector<std::string> notes;
+    if (pos < text.size())
+      notes.push_back(fmt::format(
           "{}: dropped an incomplete last line (line {}: {} bytes without a newline, left by an "
           "interrupted run); its candidate is computed again",
           name, number, text.size() - pos));
@@ -209,22 +218,25 @@ ResultsFile::ResultsFile(std::filesystem::path path, bool resume,
       } catch (const std::exception& e) {
         std::string reason = e.what();
         if (reason.rfind(where + ": ", 0) == 0) reason.erase(0, where.size() + 2);
-        if (notice)
-          notice(fmt::format(
-              "{}: dropped the last line, which does not read as a result ({}); its candidate is "
-              "computed again",
-              where, reason));
+        notes.push_back(fmt::format(
+            "{}: dropped the last line, which does not read as a result ({}); its candidate is "
+            "computed again",
+            where, reason));
         keep = l.begin;
         break;
       }
     }
     if (keep < text.size()) {
       if (Retry([&] { return ::ftruncate(fd_, static_cast<off_t>(keep)); }) != 0 ||
-          ::fdatasync(fd_) != 0)
+          (Retry([&] { return ::fdatasync(fd_); }) != 0 && errno != EINVAL))
         throw InputError::Detail(
             name, "", fmt::format("cannot cut off the torn last line: {}", std::strerror(errno)));
     }
-    good_length_ = static_cast<long long>(keep);
+    if (notice)
+      for (const std::string& note : notes) notice(note);
+    good_length_ = synced_length_ = static_cast<long long>(keep);
+    synced_lines_ = lines_;
+    last_sync_ = std::chrono::steady_clock::now();
     if (text.empty()) {
       // A new file: its directory entry is made durable once, so that the lines synced later
       // are not in a file a power cut forgets.
@@ -254,24 +266,34 @@ void ResultsFile::Append(const std::string& line) {
       return ::pwrite(fd_, line.data() + done, line.size() - done,
                       static_cast<off_t>(good_length_ + static_cast<long long>(done)));
     });
-    if (n < 0) FailWrite(errno);
-    if (n == 0) FailWrite(ENOSPC);  // no progress and no error: treat as a full disk
+    if (n < 0) FailWrite(errno, good_length_, lines_);
+    if (n == 0) FailWrite(ENOSPC, good_length_, lines_);  // no progress, no error: a full disk
     done += static_cast<std::size_t>(n);
   }
-  // The line is reported done only once it is on the disk (the fsync policy of
-  // docs/outputs-safety.md): a failure here means it may not be, so it is cut off too.
-  if (Retry([&] { return ::fdatasync(fd_); }) != 0 && errno != EINVAL) FailWrite(errno);
   good_length_ += static_cast<long long>(line.size());
   ++lines_;
+  // The fsync policy (docs/outputs-safety.md): a sync per line would cost more than a cheap
+  // candidate (a few ms each on a disk), so a line is synced at once only when the last sync is
+  // over kSyncInterval old, else with a later line or by Sync() at the end.
+  if (std::chrono::steady_clock::now() - last_sync_ >= kSyncInterval) Sync();
 }
 
-void ResultsFile::FailWrite(int error) {
+void ResultsFile::Sync() {
+  // EINVAL: a file that cannot be synced (not on a disk); nothing to wait for.
+  if (Retry([&] { return ::fdatasync(fd_); }) != 0 && errno != EINVAL)
+    FailWrite(errno, synced_length_, synced_lines_);  // what followed may not be on disk
+  synced_length_ = good_length_;
+  synced_lines_ = lines_;
+  last_sync_ = std::chrono::steady_clock::now();
+}
+
+void ResultsFile::FailWrite(int error, long long length, std::size_t lines) {
   std::string message = fmt::format("{}: write failed: {}", path_.string(), std::strerror(error));
-  if (Retry([&] { return ::ftruncate(fd_, static_cast<off_t>(good_length_)); }) == 0)
+  if (Retry([&] { return ::ftruncate(fd_, static_cast<off_t>(length)); }) == 0)
     message += fmt::format(
         "; the file ends at its last complete line ({} results): run again with --resume to "
         "continue",
-        lines_);
+        lines);
   else
     message +=
         fmt::format("; cutting the torn line off failed too ({}): --resume drops it and continues",

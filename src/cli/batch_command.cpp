@@ -50,6 +50,10 @@ int RunBatch(const BatchOptions& opt) {
   if (opt.reports && opt.check_only)
     throw InputError::Detail("--reports", "",
                              "per-candidate reports need the pipeline: drop --check-only");
+  // One writer per --out for the whole command (the reports directory, the run, the batch
+  // report), taken before anything is created in it.
+  const OutputDirectoryLock lock = LockBatchOutput(bo.out_dir);
+  bo.lock = &lock;
   std::optional<std::filesystem::path> report_dir;
   if (opt.reports) {
     report_dir = bo.out_dir / "reports";
@@ -59,7 +63,6 @@ int RunBatch(const BatchOptions& opt) {
   }
   const CandidateEvaluator evaluate =
       opt.check_only ? CheckOnlyEvaluator() : PipelineEvaluator(po, report_dir);
-  // `r` holds the lock on --out until the end, so the batch report is written under it too.
   const BatchOutcome r = acsroute::RunBatch(set, base_dir, evaluate, bo);
   fmt::print(
       "batch: {} candidates ({} computed, {} resumed): {} feasible, {} infeasible, {} "

@@ -9,11 +9,11 @@
 /// describes the formats. Sources: route_set.cpp (readers), batch.cpp (evaluators, runner),
 /// batch_output.cpp (results.jsonl, summary.csv). Layer: batch.
 
+#include <chrono>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <map>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -164,9 +164,10 @@ std::string BatchSummaryCsv(const std::vector<BatchRow>& rows);
 /// ending at its last complete line after any failure (docs/outputs-safety.md). Open it only
 /// under the output directory's lock (OutputDirectoryLock): it assumes a single writer.
 ///
-/// Each line goes out in one write() loop at the file's known good length, then fdatasync(), so
-/// a line reported written survives a crash of the machine too. If a write (or the sync) fails,
-/// the file is cut back (ftruncate) to the last complete line before the error is thrown.
+/// Each line goes out in one write() loop at the file's known good length. If a write fails,
+/// the file is cut back (ftruncate) to the last complete line before the error is thrown. The
+/// file is synced (fdatasync) after a line when the last sync is over kSyncInterval old, and by
+/// Sync(): a power cut loses at most the lines since the last sync, which --resume recomputes.
 class ResultsFile {
  public:
   /// Opens `path`. Without `resume` the file is created exclusively (O_EXCL, no symlink
@@ -187,18 +188,28 @@ class ResultsFile {
   /// its previous length and throws std::runtime_error "PATH: write failed: REASON; the file
   /// ends at its last complete line (N results): run again with --resume to continue".
   void Append(const std::string& line);
+  /// Syncs what was appended (fdatasync). On failure cuts the file back to the last synced line
+  /// (what followed may not be on the disk) and throws as Append.
+  void Sync();
   /// The rows read on resume, by id.
   std::map<std::string, BatchRow>& rows() { return rows_; }
   /// Complete lines in the file (read on resume + appended).
   std::size_t lines() const { return lines_; }
 
+  /// Append() syncs when the last sync is at least this old (at most one sync a second from a
+  /// stream of cheap candidates; a slow candidate's line is synced at once).
+  static constexpr std::chrono::seconds kSyncInterval{1};
+
  private:
-  [[noreturn]] void FailWrite(int error);
+  // Cuts the file to `length` (holding `lines` lines) and throws the write failure.
+  [[noreturn]] void FailWrite(int error, long long length, std::size_t lines);
 
   std::filesystem::path path_;
   int fd_ = -1;
-  long long good_length_ = 0;  // bytes up to and including the last complete line
-  std::size_t lines_ = 0;
+  long long good_length_ = 0;    // bytes up to and including the last complete line
+  long long synced_length_ = 0;  // bytes known to be on the disk
+  std::size_t lines_ = 0, synced_lines_ = 0;
+  std::chrono::steady_clock::time_point last_sync_;
   std::map<std::string, BatchRow> rows_;
 };
 
@@ -208,6 +219,10 @@ struct BatchOptions {
   Shard shard;
   bool resume = false;    ///< continue DIR/results.jsonl, skipping the ids already there
   bool progress = false;  ///< draw a progress bar on stderr
+  /// The caller's lock on out_dir (LockBatchOutput), when it holds one across more writes into
+  /// DIR than RunBatch's (the CLI: the batch report after it). Null: RunBatch takes its own for
+  /// the run.
+  const OutputDirectoryLock* lock = nullptr;
   /// Receives what the run wants the user to know but is not an error (the repair of a torn
   /// results.jsonl on resume). None: nothing is reported.
   std::function<void(const std::string&)> notice;
@@ -218,13 +233,14 @@ struct BatchOutcome {
   std::size_t computed = 0;    ///< evaluated in this run
   std::size_t resumed = 0;     ///< taken from an existing results.jsonl
   std::size_t feasible = 0, infeasible = 0, geometry = 0, errors = 0;
-  /// The lock on the output directory, held as long as this outcome (or a copy) lives, so that
-  /// what the caller writes into DIR afterwards (the batch report) is covered by it too.
-  std::shared_ptr<const OutputDirectoryLock> lock;
 };
 
-/// Runs the batch: locks DIR (OutputDirectoryLock: a second writer is refused, held until the
-/// outcome is destroyed), selects the shard, opens DIR/results.jsonl (ResultsFile: refused if
+/// Creates the batch output directory `dir` if missing and locks it (OutputDirectoryLock).
+/// Throws InputError "DIR: cannot create the output directory", else as OutputDirectoryLock.
+OutputDirectoryLock LockBatchOutput(const std::filesystem::path& dir);
+
+/// Runs the batch: locks DIR (LockBatchOutput, unless options.lock holds it already: a second
+/// writer is refused), selects the shard, opens DIR/results.jsonl (ResultsFile: refused if
 /// it exists without `resume`; read and its torn tail repaired with it), evaluates the rest with
 /// the sweep engine (RunSweep) appending one line per candidate as it finishes (one at a time,
 /// synced), then writes DIR/summary.csv atomically (WriteFileAtomic). `base_dir` resolves the
