@@ -198,13 +198,19 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
     // Each line is written and synced the moment its candidate finishes, in completion order,
     // so a killed batch loses only the candidates in flight. A failed write throws: the sweep
     // starts no candidate after it and records none of those in flight.
+    // `stopped` makes the stop sticky: the sweep sets its own stop flag only after the failing
+    // callback has released its lock, so another worker's callback may still come in between.
+    bool stopped = false;  // the callbacks run one at a time
     task.on_finished = [&](std::size_t, const BatchRow& row) {
+      if (stopped) throw std::runtime_error("the batch stopped after a failed write");
+      stopped = true;
       if (!row.write_failure.empty())
         throw std::runtime_error(fmt::format(
             "{}; the batch stopped before recording this candidate: run again with --resume to "
             "continue",
             row.write_failure));
       results.Append(BatchRowJson(row).dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
+      stopped = false;
       bar.Advance();
     };
     task.deliver = [&](std::size_t, BatchRow&& row) {

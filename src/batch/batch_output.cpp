@@ -259,6 +259,8 @@ ResultsFile::~ResultsFile() {
 }
 
 void ResultsFile::Append(const std::string& line) {
+  if (failed_)
+    throw std::logic_error(fmt::format("{}: append after a failed write", path_.string()));
   // One write() loop at the known end: a short write is continued, a failed one cut back.
   std::size_t done = 0;
   while (done < line.size()) {
@@ -279,6 +281,7 @@ void ResultsFile::Append(const std::string& line) {
 }
 
 void ResultsFile::Sync() {
+  if (failed_) throw std::logic_error(fmt::format("{}: sync after a failed write", path_.string()));
   // EINVAL: a file that cannot be synced (not on a disk); nothing to wait for.
   if (Retry([&] { return ::fdatasync(fd_); }) != 0 && errno != EINVAL)
     FailWrite(errno, synced_length_, synced_lines_);  // what followed may not be on disk
@@ -288,6 +291,7 @@ void ResultsFile::Sync() {
 }
 
 void ResultsFile::FailWrite(int error, long long length, std::size_t lines) {
+  failed_ = true;  // the file is cut back: later lines would land after a gap in the run
   std::string message = fmt::format("{}: write failed: {}", path_.string(), std::strerror(error));
   if (Retry([&] { return ::ftruncate(fd_, static_cast<off_t>(length)); }) == 0)
     message += fmt::format(

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -233,6 +234,40 @@ TEST(BatchRun, ADiskFullStopsAtTheFirstFailedWriteAndResumeCompletesTheRun) {
   EXPECT_EQ(r.computed, 3u);
   EXPECT_TRUE(notices.empty());  // nothing torn to repair
   EXPECT_EQ(ReadText(results), ref.results);
+  EXPECT_EQ(ReadText(d.path / "summary.csv"), ref.summary);
+}
+
+TEST(BatchRun, ADiskFullWithTwoThreadsLeavesOnlyCompleteLinesOfTheRun) {
+  // Lines come in completion order: the file is some of the reference's lines, each whole.
+  const Reference& ref = Uninterrupted();
+  const std::vector<std::size_t> ends = LineEnds(ref.results);
+  std::set<std::string> all;
+  for (std::size_t i = 0, begin = 0; i < ends.size(); begin = ends[i++])
+    all.insert(ref.results.substr(begin, ends[i] - begin));
+  TempDir d("batch_disk_full_2");
+  BatchOptions o = OneThread(d.path);
+  o.threads = 2;
+  std::string error;
+  WithFileSizeLimit(ends[1] + 100, [&] {
+    error = ErrorOf([&] { RunBatch(Set(), kSrc, CheckOnlyEvaluator(), o); });
+  });
+  EXPECT_EQ(error.rfind((d.path / "results.jsonl").string() + ": write failed: File too large", 0),
+            0u)
+      << error;
+  const std::string left = ReadText(d.path / "results.jsonl");
+  const std::vector<std::size_t> left_ends = LineEnds(left);
+  EXPECT_TRUE(left.empty() || left.back() == '\n');
+  for (std::size_t i = 0, begin = 0; i < left_ends.size(); begin = left_ends[i++])
+    EXPECT_EQ(all.count(left.substr(begin, left_ends[i] - begin)), 1u);
+  o.resume = true;
+  RunBatch(Set(), kSrc, CheckOnlyEvaluator(), o);
+  const std::string resumed = ReadText(d.path / "results.jsonl");
+  std::set<std::string> lines;
+  const std::vector<std::size_t> resumed_ends = LineEnds(resumed);
+  for (std::size_t i = 0, begin = 0; i < resumed_ends.size(); begin = resumed_ends[i++])
+    lines.insert(resumed.substr(begin, resumed_ends[i] - begin));
+  EXPECT_EQ(resumed_ends.size(), kCandidates);
+  EXPECT_EQ(lines, all);
   EXPECT_EQ(ReadText(d.path / "summary.csv"), ref.summary);
 }
 

@@ -210,6 +210,7 @@ class ResultsFile {
   long long synced_length_ = 0;  // bytes known to be on the disk
   std::size_t lines_ = 0, synced_lines_ = 0;
   std::chrono::steady_clock::time_point last_sync_;
+  bool failed_ = false;  // a write or sync failed: no more appends
   std::map<std::string, BatchRow> rows_;
 };
 
