@@ -13,17 +13,24 @@
 namespace acsroute {
 namespace {
 
-// The holder's pid as it wrote it: digits only, else "unknown" (the holder may be between its
-// flock and its write, or the file was edited).
+// The holder's pid as it wrote it: digits up to a newline, else "unknown" (the file was edited,
+// or a new holder is still between its flock and its write after the waits below).
 std::string HolderPid(int fd) {
-  char buf[32] = {};
-  ssize_t n;
-  do {
-    n = ::pread(fd, buf, sizeof buf - 1, 0);
-  } while (n < 0 && errno == EINTR);
-  std::string pid;
-  for (ssize_t i = 0; i < n && buf[i] >= '0' && buf[i] <= '9'; ++i) pid += buf[i];
-  return pid.empty() ? "unknown" : pid;
+  for (int attempt = 0; attempt < 40; ++attempt) {  // up to 0.2 s
+    char buf[32] = {};
+    ssize_t n;
+    do {
+      n = ::pread(fd, buf, sizeof buf - 1, 0);
+    } while (n < 0 && errno == EINTR);
+    std::string pid;
+    ssize_t i = 0;
+    for (; i < n && buf[i] >= '0' && buf[i] <= '9'; ++i) pid += buf[i];
+    if (!pid.empty() && i < n && buf[i] == '\n') return pid;
+    if (n > 0) break;  // not a pid: edited, no use waiting
+    // Empty: the holder has just created the file; its write follows within microseconds.
+    ::usleep(5000);
+  }
+  return "unknown";
 }
 
 }  // namespace
@@ -54,9 +61,11 @@ OutputDirectoryLock::OutputDirectoryLock(const std::filesystem::path& dir) : dir
   }
   // Ours now: record the pid for a refused second writer's message. A failure here costs only
   // that message ("pid unknown"), so it is not an error.
+  // Written over the old pid, then cut to length: the file is empty only between a new file's
+  // creation and this write, and a refused writer waits that out (HolderPid).
   const std::string pid = fmt::format("{}\n", ::getpid());
-  if (::ftruncate(fd, 0) == 0) {
-    [[maybe_unused]] const ssize_t written = ::pwrite(fd, pid.data(), pid.size(), 0);
+  if (::pwrite(fd, pid.data(), pid.size(), 0) == static_cast<ssize_t>(pid.size())) {
+    [[maybe_unused]] const int cut = ::ftruncate(fd, static_cast<off_t>(pid.size()));
   }
   fd_ = fd;
 }

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "test_util.hpp"
@@ -50,11 +52,25 @@ TEST(OutputDirectoryLock, OneHolderAtATimeAndTheRefusedOneIsToldItsPid) {
   EXPECT_TRUE(fs::exists(d.path / ".lock"));
 }
 
-TEST(OutputDirectoryLock, APidNotYetWrittenReadsUnknown) {
+TEST(OutputDirectoryLock, ARefusedWriterWaitsOutAPidNotYetWrittenElseSaysUnknown) {
   TempDir d("lock_unknown");
   const OutputDirectoryLock a(d.path);
-  std::ofstream(d.path / ".lock", std::ios::trunc)
-      << "";  // as between the holder's flock and write
+  const fs::path file = d.path / ".lock";
+  // As between a new holder's flock and its write: the refused one reads again for up to 0.2 s;
+  // a write 10 ms later is seen.
+  std::ofstream(file, std::ios::trunc) << "";
+  std::thread late([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::ofstream(file, std::ios::trunc) << "4242\n";
+  });
+  const std::string seen = ErrorOf([&] { OutputDirectoryLock b(d.path); });
+  late.join();
+  EXPECT_EQ(seen, d.path.string() + " is in use by another acsroute process (pid 4242)");
+  // Never written, or not a pid: "unknown".
+  std::ofstream(file, std::ios::trunc) << "";
+  EXPECT_EQ(ErrorOf([&] { OutputDirectoryLock b(d.path); }),
+            d.path.string() + " is in use by another acsroute process (pid unknown)");
+  std::ofstream(file, std::ios::trunc) << "12ab\n";
   EXPECT_EQ(ErrorOf([&] { OutputDirectoryLock b(d.path); }),
             d.path.string() + " is in use by another acsroute process (pid unknown)");
 }

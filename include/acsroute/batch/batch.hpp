@@ -189,7 +189,8 @@ class ResultsFile {
   /// ends at its last complete line (N results): run again with --resume to continue".
   void Append(const std::string& line);
   /// Syncs what was appended (fdatasync). On failure cuts the file back to the last synced line
-  /// (what followed may not be on the disk) and throws as Append.
+  /// (what followed may not be on the disk) and throws as Append. After a failure of either,
+  /// both throw std::logic_error.
   void Sync();
   /// The rows read on resume, by id.
   std::map<std::string, BatchRow>& rows() { return rows_; }
