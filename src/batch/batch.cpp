@@ -4,12 +4,10 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <map>
-#include <memory>
+#include <optional>
+#include <stdexcept>
 
 #include "acsroute/analysis/feasibility.hpp"
 #include "acsroute/batch/sweep.hpp"
@@ -76,14 +74,20 @@ CandidateEvaluator PipelineEvaluator(const PipelineOptions& pipeline_options,
   if (report_dir) options.keep_series = true;  // the report plots the simulated series
   return [options, report_dir](const Scenario& sc, const BatchCandidate& candidate) {
     const PipelineResult r = RunPipeline(sc, options);
+    BatchRow row;
     if (report_dir) {
       const ReportDocument doc = BuildFeasibilityReport(sc, r);
       const std::filesystem::path stem =
           *report_dir / ReportFileStem(candidate.id, candidate.index);
-      WriteHtmlReport(doc, stem.string() + ".html");
-      WriteMarkdownReport(doc, stem.string() + ".md");
+      // A failed write is the run's failure, not the candidate's: kept apart from `error` so
+      // that the candidate is not recorded as an error row that --resume would skip.
+      try {
+        WriteHtmlReport(doc, stem.string() + ".html");
+        WriteMarkdownReport(doc, stem.string() + ".md");
+      } catch (const std::exception& e) {
+        row.write_failure = e.what();
+      }
     }
-    BatchRow row;
     row.verdict = VerdictName(r.verdict);
     row.reasons = r.reasons;
     FillMargins(row, r.check.checks);
@@ -146,48 +150,27 @@ BatchRow EvaluateCandidate(const BatchCandidate& candidate, const std::filesyste
   return error ? ErrorRow(candidate, *error) : FinishRow(candidate, std::move(row));
 }
 
-namespace {
-
-// Reads an existing results.jsonl for --resume: rows by id (the first line of an id wins). A
-// last line without its newline is what a killed run leaves: it is cut off the file, so the
-// candidate is recomputed and appended cleanly.
-std::map<std::string, BatchRow> ReadResults(const std::filesystem::path& path) {
-  std::map<std::string, BatchRow> out;
-  const std::string text = ReadTextFile(path);
-  std::size_t pos = 0;
-  for (std::size_t line_no = 1; pos < text.size(); ++line_no) {
-    const std::size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) {
-      std::filesystem::resize_file(path, pos);
-      break;
-    }
-    const std::string line = text.substr(pos, nl - pos);
-    const std::string where = fmt::format("{}:line {}", path.string(), line_no);
-    pos = nl + 1;
-    if (line.find_first_not_of(" \t\r\n") == std::string::npos) continue;
-    BatchRow row = BatchRowFromJson(ParseJsonText(line, where), where);
-    out.emplace(row.id, std::move(row));
-  }
-  return out;
-}
-
-}  // namespace
-
-BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir,
-                      const CandidateEvaluator& evaluate, const BatchOptions& options) {
-  const std::filesystem::path& dir = options.out_dir;
+OutputDirectoryLock LockBatchOutput(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
     throw InputError::Detail(dir.string(), "", "cannot create the output directory");
-  const std::filesystem::path results = dir / "results.jsonl";
-  const bool exists = std::filesystem::exists(results);
-  if (exists && !options.resume)
-    throw InputError::Detail(results.string(), "",
-                             "already exists: pass --resume to continue it, or choose another "
-                             "--out");
-  std::map<std::string, BatchRow> done;
-  if (exists) done = ReadResults(results);
+  return OutputDirectoryLock(dir);
+}
+
+BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir,
+                      const CandidateEvaluator& evaluate, const BatchOptions& options) {
+  const std::filesystem::path& dir = options.out_dir;
+  // The lock first: the resume read, the repair and every write below assume one writer.
+  std::optional<OutputDirectoryLock> own_lock;
+  if (!options.lock)
+    own_lock.emplace(LockBatchOutput(dir));
+  else if (options.lock->directory() != dir)
+    throw std::logic_error(fmt::format("RunBatch: the lock given is on {}, not on --out {}",
+                                       options.lock->directory().string(), dir.string()));
+  const std::filesystem::path results_path = dir / "results.jsonl";
+  ResultsFile results(results_path, options.resume, options.notice);
+  std::map<std::string, BatchRow>& done = results.rows();
 
   BatchOutcome outcome;
   std::vector<const BatchCandidate*> todo;
@@ -201,12 +184,6 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
     }
   }
 
-  // Appended, not replaced: results.jsonl is the record of every run that --resume continues.
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(results.c_str(), "ab"),
-                                                    &std::fclose);
-  if (!f)
-    throw InputError::Detail(results.string(), "",
-                             fmt::format("cannot open file for writing: {}", std::strerror(errno)));
   {
     ProgressBar bar("batch", todo.size(), options.progress);
     SweepTask<BatchRow> task;
@@ -218,15 +195,22 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
       return FinishRow(*todo[k], evaluate(sc, *todo[k]));
     };
     task.error_row = [&](std::size_t k, const std::string& m) { return ErrorRow(*todo[k], m); };
-    // Each line is flushed the moment its candidate finishes, in completion order, so a killed
-    // batch loses only the candidates in flight.
+    // Each line is written and synced the moment its candidate finishes, in completion order,
+    // so a killed batch loses only the candidates in flight. A failed write throws: the sweep
+    // starts no candidate after it and records none of those in flight.
+    // `stopped` makes the stop sticky: the sweep sets its own stop flag only after the failing
+    // callback has released its lock, so another worker's callback may still come in between.
+    bool stopped = false;  // the callbacks run one at a time
     task.on_finished = [&](std::size_t, const BatchRow& row) {
-      const std::string line =
-          BatchRowJson(row).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
-      if (std::fwrite(line.data(), 1, line.size(), f.get()) != line.size() ||
-          std::fflush(f.get()) != 0)
-        throw InputError::Detail(results.string(), "",
-                                 fmt::format("write failed: {}", std::strerror(errno)));
+      if (stopped) throw std::runtime_error("the batch stopped after a failed write");
+      stopped = true;
+      if (!row.write_failure.empty())
+        throw std::runtime_error(fmt::format(
+            "{}; the batch stopped before recording this candidate: run again with --resume to "
+            "continue",
+            row.write_failure));
+      results.Append(BatchRowJson(row).dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
+      stopped = false;
       bar.Advance();
     };
     task.deliver = [&](std::size_t, BatchRow&& row) {
@@ -235,10 +219,8 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
     };
     RunSweep(task);
   }
-  // The close reports deferred write errors; the unique_ptr only closes on an exception.
-  if (std::fclose(f.release()) != 0)
-    throw InputError::Detail(results.string(), "",
-                             fmt::format("write failed: {}", std::strerror(errno)));
+  // Every line on the disk before the summary says the run is complete.
+  results.Sync();
 
   SortBatchRows(outcome.rows);
   for (const BatchRow& r : outcome.rows) {

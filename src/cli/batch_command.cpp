@@ -39,6 +39,7 @@ int RunBatch(const BatchOptions& opt) {
   bo.shard = ParseShard(opt.shard);
   bo.resume = opt.resume;
   bo.progress = ProgressBar::StderrIsTerminal();
+  bo.notice = [](const std::string& message) { fmt::print(stderr, "note: {}\n", message); };
   const std::optional<std::filesystem::path> base =
       opt.base.empty() ? std::nullopt : std::optional<std::filesystem::path>(opt.base);
   const RouteSet set = ReadRouteSet(opt.routes, base);
@@ -49,6 +50,10 @@ int RunBatch(const BatchOptions& opt) {
   if (opt.reports && opt.check_only)
     throw InputError::Detail("--reports", "",
                              "per-candidate reports need the pipeline: drop --check-only");
+  // One writer per --out for the whole command (the reports directory, the run, the batch
+  // report), taken before anything is created in it.
+  const OutputDirectoryLock lock = LockBatchOutput(bo.out_dir);
+  bo.lock = &lock;
   std::optional<std::filesystem::path> report_dir;
   if (opt.reports) {
     report_dir = bo.out_dir / "reports";

@@ -9,14 +9,17 @@
 /// describes the formats. Sources: route_set.cpp (readers), batch.cpp (evaluators, runner),
 /// batch_output.cpp (results.jsonl, summary.csv). Layer: batch.
 
+#include <chrono>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "acsroute/io/output_lock.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
 
@@ -92,6 +95,11 @@ struct BatchRow {
   std::optional<double> saturated_fraction;          ///< [-] simulated
   /// The evaluator's full JSON (the pipeline result) without wall-clock timings.
   nlohmann::json detail;
+  /// Not part of results.jsonl: an output of the candidate itself (its report) could not be
+  /// written. RunBatch then stops at this candidate without recording it, as for a failed
+  /// results.jsonl write, so that --resume computes it again (a disk full is not a property
+  /// of the candidate).
+  std::string write_failure;
 };
 
 /// The results.jsonl object: id, index, status ("ok"/"error"), verdict, error (null or text),
@@ -124,7 +132,7 @@ CandidateEvaluator CheckOnlyEvaluator();
 /// verdict with reasons, not an error row.
 /// With `report_dir`, also writes each candidate's report (BuildFeasibilityReport, with the
 /// simulated series kept) to report_dir / (ReportFileStem(id, index) + ".html" and ".md"); a
-/// write failure makes the candidate an error row.
+/// write failure is recorded in the row's `write_failure` (RunBatch stops there).
 CandidateEvaluator PipelineEvaluator(const PipelineOptions& options,
                                      const std::optional<std::filesystem::path>& report_dir = {});
 
@@ -152,12 +160,74 @@ void SortBatchRows(std::vector<BatchRow>& rows);
 /// quoted (RFC 4180), numbers in shortest round-trip form.
 std::string BatchSummaryCsv(const std::vector<BatchRow>& rows);
 
+/// DIR/results.jsonl as RunBatch writes it: append-only, one complete line per candidate,
+/// ending at its last complete line after any failure (docs/outputs-safety.md). Open it only
+/// under the output directory's lock (OutputDirectoryLock): it assumes a single writer.
+///
+/// Each line goes out in one write() loop at the file's known good length. If a write fails,
+/// the file is cut back (ftruncate) to the last complete line before the error is thrown. The
+/// file is synced (fdatasync) after a line when the last sync is over kSyncInterval old, and by
+/// Sync(): a power cut loses at most the lines since the last sync, which --resume recomputes.
+class ResultsFile {
+ public:
+  /// Opens `path`. Without `resume` the file is created exclusively (O_EXCL, no symlink
+  /// followed): an existing one throws InputError "PATH: already exists: pass --resume to
+  /// continue it, or choose another --out". With `resume` an existing file is read (rows(), the
+  /// first line of an id wins) and a torn tail repaired: an incomplete last line (no newline:
+  /// a killed run, a power cut) and a last line that does not parse (a torn write glued to a
+  /// later one) are cut off the file, each with a message to `notice`, so their candidates are
+  /// computed again; an unreadable line before the last throws InputError naming
+  /// "PATH:line N". Other failures throw InputError "PATH: cannot open file ...: REASON".
+  ResultsFile(std::filesystem::path path, bool resume,
+              const std::function<void(const std::string&)>& notice = {});
+  ~ResultsFile();
+  ResultsFile(const ResultsFile&) = delete;
+  ResultsFile& operator=(const ResultsFile&) = delete;
+
+  /// Appends `line` (one results.jsonl line, ending in '\n'). On failure cuts the file back to
+  /// its previous length and throws std::runtime_error "PATH: write failed: REASON; the file
+  /// ends at its last complete line (N results): run again with --resume to continue".
+  void Append(const std::string& line);
+  /// Syncs what was appended (fdatasync). On failure cuts the file back to the last synced line
+  /// (what followed may not be on the disk) and throws as Append. After a failure of either,
+  /// both throw std::logic_error.
+  void Sync();
+  /// The rows read on resume, by id.
+  std::map<std::string, BatchRow>& rows() { return rows_; }
+  /// Complete lines in the file (read on resume + appended).
+  std::size_t lines() const { return lines_; }
+
+  /// Append() syncs when the last sync is at least this old (at most one sync a second from a
+  /// stream of cheap candidates; a slow candidate's line is synced at once).
+  static constexpr std::chrono::seconds kSyncInterval{1};
+
+ private:
+  // Cuts the file to `length` (holding `lines` lines) and throws the write failure.
+  [[noreturn]] void FailWrite(int error, long long length, std::size_t lines);
+
+  std::filesystem::path path_;
+  int fd_ = -1;
+  long long good_length_ = 0;    // bytes up to and including the last complete line
+  long long synced_length_ = 0;  // bytes known to be on the disk
+  std::size_t lines_ = 0, synced_lines_ = 0;
+  std::chrono::steady_clock::time_point last_sync_;
+  bool failed_ = false;  // a write or sync failed: no more appends
+  std::map<std::string, BatchRow> rows_;
+};
+
 struct BatchOptions {
   std::filesystem::path out_dir = "batch-out";  ///< created if missing
   int threads = 0;                              ///< 0: OpenMP's default (OMP_NUM_THREADS / cores)
   Shard shard;
   bool resume = false;    ///< continue DIR/results.jsonl, skipping the ids already there
   bool progress = false;  ///< draw a progress bar on stderr
+  /// The caller's lock on out_dir (LockBatchOutput), when it holds one across more writes into
+  /// DIR than RunBatch's (the CLI: the batch report after it). Null: RunBatch takes its own for
+  /// the run.
+  const OutputDirectoryLock* lock = nullptr;
+  /// Receives what the run wants the user to know but is not an error (the repair of a torn
+  /// results.jsonl on resume). None: nothing is reported.
+  std::function<void(const std::string&)> notice;
 };
 
 struct BatchOutcome {
@@ -167,14 +237,19 @@ struct BatchOutcome {
   std::size_t feasible = 0, infeasible = 0, geometry = 0, errors = 0;
 };
 
-/// Runs the batch: selects the shard, reads DIR/results.jsonl when resuming (a truncated last
-/// line of a killed run is cut off and recomputed; any other bad line is an InputError), refuses
-/// an existing results.jsonl without `resume`, evaluates the rest with the sweep engine
-/// (RunSweep) appending one line per candidate as it finishes (one at a time, flushed), then
-/// writes DIR/summary.csv atomically (WriteFileAtomic). `base_dir` resolves the candidates'
-/// relative route files. Throws InputError for output-directory and results.jsonl problems (a
-/// write failure stops the run once the candidates in flight are done), std::runtime_error if
-/// the summary cannot be written.
+/// Creates the batch output directory `dir` if missing and locks it (OutputDirectoryLock).
+/// Throws InputError "DIR: cannot create the output directory", else as OutputDirectoryLock.
+OutputDirectoryLock LockBatchOutput(const std::filesystem::path& dir);
+
+/// Runs the batch: locks DIR (LockBatchOutput, unless options.lock holds it already: a second
+/// writer is refused), selects the shard, opens DIR/results.jsonl (ResultsFile: refused if
+/// it exists without `resume`; read and its torn tail repaired with it), evaluates the rest with
+/// the sweep engine (RunSweep) appending one line per candidate as it finishes (one at a time,
+/// synced), then writes DIR/summary.csv atomically (WriteFileAtomic). `base_dir` resolves the
+/// candidates' relative route files. Throws InputError for results.jsonl problems on opening,
+/// std::runtime_error when DIR is locked by another process, and at the first failed write
+/// (of results.jsonl, a candidate's report, the summary): no candidate starts after it, the
+/// ones in flight are not recorded, and results.jsonl ends at its last complete line.
 BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir,
                       const CandidateEvaluator& evaluate, const BatchOptions& options);
 
