@@ -59,17 +59,28 @@ void RunParallel(std::size_t count, int threads, const std::function<void(std::s
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     if (stop.load()) continue;
     const auto i = static_cast<std::size_t>(k);
+    // Records the exception being handled; the caller holds the lock.
+    auto fail = [&] {
+      if (!failure) failure = std::current_exception();
+      stop = true;
+    };
     try {
       work(i);
+    } catch (...) {
       const std::lock_guard<std::mutex> lock(mutex);
-      if (stop.load()) continue;
+      fail();
+      continue;
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (stop.load()) continue;
+    try {
       finished(i);
       done[i] = 1;
       for (; next < count && done[next]; ++next) deliver(next);
     } catch (...) {
-      const std::lock_guard<std::mutex> lock(mutex);
-      if (!failure) failure = std::current_exception();
-      stop = true;
+      // Still under the lock: no other worker's callback can run between a failing callback
+      // and the stop (catching outside the lock let one slip in).
+      fail();
     }
   }
   if (failure) std::rethrow_exception(failure);
