@@ -1,0 +1,31 @@
+#pragma once
+// The acsroute command line as data: every subcommand's options in one CliState, and BuildApp,
+// which declares the subcommands and their options on a CLI::App. main() builds, parses and
+// dispatches; a fuzzer or a test can build and parse without running anything.
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+
+namespace acsroute::cli {
+
+/// Every subcommand's options, filled in by CLI::App::parse on an app built by BuildApp.
+struct CliState {
+  ReferenceOptions reference;
+  CheckOptions check;
+  SimulateOptions simulate;
+  TuneOptions tune;
+  RunOptions run;
+  GainsOptions gains;
+  BatchOptions batch;
+};
+
+/// Declares acsroute's subcommands and options on `app`, bound to the members of `state`
+/// (which must outlive `app`). Runs nothing and reads no file.
+void BuildApp(CLI::App& app, CliState& state);
+
+/// Runs the subcommand `app` parsed (after app.parse succeeded) with the options in `state`;
+/// returns the process exit code (ExitCode). Throws what the subcommand throws (InputError...).
+int Dispatch(const CLI::App& app, const CliState& state);
+
+}  // namespace acsroute::cli
