@@ -1,15 +1,17 @@
 #include "acsroute/io/json_reader.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <set>
-#include <sstream>
 #include <utility>
 
 #include "acsroute/math/angles.hpp"
@@ -54,66 +56,193 @@ std::string ParseErrorDetail(const std::string& what) {
   return s;
 }
 
-// Tracks where the parser is (for the path in a duplicate-key message) and the keys seen in
-// every open object.
-class DuplicateKeyCheck {
- public:
-  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+// The length of the longest prefix of `text` of at most `max_bytes` bytes that ends at a
+// UTF-8 character boundary.
+std::size_t Utf8Prefix(std::string_view text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return text.size();
+  std::size_t n = max_bytes;
+  while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+  return n;
+}
 
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        stack_.emplace_back().is_array = false;
-        break;
-      case json::parse_event_t::array_start:
-        stack_.emplace_back().is_array = true;
-        break;
-      case json::parse_event_t::key: {
-        Frame& top = stack_.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second)
-          throw InputError::Detail(file_, PathOfTop(), fmt::format("duplicate key '{}'", top.key));
-        break;
-      }
-      case json::parse_event_t::value:
-        ChildDone();
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        stack_.pop_back();
-        ChildDone();
-        break;
+// Builds the parsed value from nlohmann's SAX events (the parser itself is iterative), and
+// stops the parse at the first problem our messages name better than nlohmann does: a key
+// repeated in one object, nesting deeper than kMaxJsonDepth, a number that overflows a double.
+// Keeps the path of the value being read, for those messages.
+class DomBuilder {
+ public:
+  enum class Problem { kNone, kSyntax, kOverflow, kDepth, kDuplicateKey };
+
+  explicit DomBuilder(json& root) : root_(root) {}
+
+  bool null() { return Put(nullptr); }
+  bool boolean(bool v) { return Put(v); }
+  bool number_integer(json::number_integer_t v) { return Put(v); }
+  bool number_unsigned(json::number_unsigned_t v) { return Put(v); }
+  bool number_float(json::number_float_t v, const json::string_t& /*text*/) { return Put(v); }
+  bool string(json::string_t& v) { return Put(std::move(v)); }
+  bool binary(json::binary_t& v) { return Put(json::binary(std::move(v))); }
+  bool start_object(std::size_t /*size*/) { return Open(json::object(), false); }
+  bool start_array(std::size_t /*size*/) { return Open(json::array(), true); }
+  bool end_object() { return Close(); }
+  bool end_array() { return Close(); }
+  bool key(json::string_t& k) {
+    Frame& top = stack_.back();
+    if (top.value->contains(k)) {
+      problem_ = Problem::kDuplicateKey;
+      message_ = fmt::format("duplicate key '{}'", CutForMessage(k));
+      path_ = Path(false);
+      return false;
     }
+    top.key = std::move(k);
     return true;
   }
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const nlohmann::detail::exception& ex) {
+    position_ = position;
+    token_ = last_token;
+    message_ = ex.what();
+    if (ex.id == 406) {  // out_of_range.406: "number overflow parsing '1e999'"
+      problem_ = Problem::kOverflow;
+      path_ = Path(true);
+    } else {
+      problem_ = Problem::kSyntax;
+    }
+    return false;
+  }
+
+  Problem problem() const { return problem_; }
+  /// kSyntax, kOverflow: nlohmann's byte count when it stopped (after the bad token).
+  std::size_t position() const { return position_; }
+  /// kDepth: the 1-based ordinal of the '[' or '{' that went too deep, in text order.
+  std::size_t opener() const { return openers_; }
+  const std::string& token() const { return token_; }
+  const std::string& message() const { return message_; }
+  const std::string& path() const { return path_; }
 
  private:
   struct Frame {
+    json* value = nullptr;
     bool is_array = false;
-    std::size_t index = 0;  // arrays: index of the element being read
-    std::string key;        // objects: key of the member being read
-    std::set<std::string> keys;
+    std::string key;  // objects: key of the member being read
   };
 
-  void ChildDone() {
-    if (!stack_.empty() && stack_.back().is_array) ++stack_.back().index;
+  // Stores `v` where the parser is: the root, the next element of the innermost array or
+  // member `key` of the innermost object. Pointers to the open containers stay valid: only the
+  // innermost one grows.
+  json* Place(json&& v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    Frame& top = stack_.back();
+    if (top.is_array) {
+      top.value->push_back(std::move(v));
+      return &top.value->back();
+    }
+    json& slot = (*top.value)[top.key];
+    slot = std::move(v);
+    return &slot;
   }
-  // JSON path of the innermost open container.
-  std::string PathOfTop() const {
+  bool Put(json&& v) {
+    Place(std::move(v));
+    return true;
+  }
+  bool Open(json&& v, bool is_array) {
+    ++openers_;
+    if (stack_.size() >= kMaxJsonDepth) {
+      problem_ = Problem::kDepth;
+      path_ = Path(true);
+      return false;
+    }
+    json* p = Place(std::move(v));
+    stack_.push_back(Frame{p, is_array, {}});
+    return true;
+  }
+  bool Close() {
+    stack_.pop_back();
+    return true;
+  }
+  // JSON path of the innermost open container, or (`next`) of the value about to be stored
+  // in it. Each key is cut for the message, and so is the whole path past 16 components (a
+  // path 64 levels deep is not read, only its start).
+  std::string Path(bool next) const {
+    constexpr std::size_t kMaxComponents = 16;
     std::string path;
-    for (std::size_t i = 0; i + 1 < stack_.size(); ++i) {
+    for (std::size_t i = 0; i < stack_.size(); ++i) {
+      if (i == kMaxComponents)
+        return path + fmt::format("... ({} levels)", stack_.size() + (next ? 1U : 0U));
       const Frame& f = stack_[i];
-      if (f.is_array)
-        path += fmt::format("[{}]", f.index);
-      else
-        path += (path.empty() ? "" : ".") + f.key;
+      const bool last = i + 1 == stack_.size();
+      if (last && !next) break;
+      if (f.is_array) {
+        path += fmt::format("[{}]", f.value->size() - (last ? 0 : 1));
+      } else {
+        if (!path.empty()) path += '.';
+        path += CutForMessage(f.key);
+      }
     }
     return path;
   }
 
-  const std::string& file_;
+  json& root_;
   std::vector<Frame> stack_;
+  Problem problem_ = Problem::kNone;
+  std::size_t position_ = 0, openers_ = 0;
+  std::string token_, message_, path_;
 };
+
+// Byte offset of the n-th (1-based) '[' or '{' of a JSON text outside strings; the text's size
+// if there are fewer.
+std::size_t NthOpener(const std::string& text, std::size_t n) {
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if ((c == '[' || c == '{') && --n == 0) {
+      return i;
+    }
+  }
+  return text.size();
+}
+
+// A number token for a message: whole if short, else its start and its length.
+std::string CutToken(const std::string& token) {
+  constexpr std::size_t kMax = 24;
+  if (token.size() <= kMax) return token;
+  return fmt::format("{}... ({} characters)", token.substr(0, 20), token.size());
+}
+
+// What a file that is not a regular file is, for "cannot open file (it is ...)".
+std::string FileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+InputError NotRegular(const std::string& file, mode_t mode) {
+  if (S_ISDIR(mode)) return InputError::Detail(file, "", "cannot open file (it is a directory)");
+  return InputError::Detail(
+      file, "", fmt::format("cannot open file (it is {}, not a regular file)", FileKind(mode)));
+}
+
+InputError TooLarge(const std::string& file, std::uintmax_t bytes) {
+  return InputError::Detail(
+      file, "",
+      fmt::format("the file is {} bytes ({:.1f} MiB), larger than the {} MiB limit for input files",
+                  bytes, static_cast<double>(bytes) / (1 << 20), kMaxInputFileBytes >> 20));
+}
 
 // ---------------------------------------------------------------------------------------------
 // Helpers of the typed access.
@@ -141,9 +270,12 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
   return d[n][m];
 }
 
-// The candidate closest to `word`, if it is close enough to be a plausible typo.
+// The candidate closest to `word`, if it is close enough to be a plausible typo. A word longer
+// than kMaxEchoedKeyBytes is no typo of a valid key (none is that long), and the edit distance
+// would cost the product of the lengths: no suggestion.
 std::optional<std::string> ClosestMatch(std::string_view word,
                                         const std::vector<std::string>& candidates) {
+  if (word.size() > kMaxEchoedKeyBytes) return std::nullopt;
   std::optional<std::string> best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   for (const auto& c : candidates) {
@@ -152,6 +284,50 @@ std::optional<std::string> ClosestMatch(std::string_view word,
   }
   if (best && best_d <= std::max<std::size_t>(2, word.size() / 3)) return best;
   return std::nullopt;
+}
+
+// Compact JSON text of `v` (as v.dump()) if it is at most `limit` characters long, else
+// nothing. Walks the value with an explicit stack and stops once past the limit, so a huge or
+// deeply nested value costs O(limit), not its size, and cannot exhaust the call stack.
+std::optional<std::string> DumpAtMost(const json& v, std::size_t limit) {
+  struct Frame {
+    const json* node;
+    json::const_iterator it;
+    bool first;
+  };
+  std::string out;
+  std::vector<Frame> stack;
+  const auto scalar = [&](const json& x) {
+    if (x.is_string() && x.get_ref<const std::string&>().size() > limit) return false;
+    out += x.dump(-1, ' ', false, json::error_handler_t::replace);
+    return out.size() <= limit;
+  };
+  const auto open = [&](const json& x) {
+    if (!x.is_structured()) return scalar(x);
+    out += x.is_array() ? '[' : '{';
+    stack.push_back(Frame{&x, x.cbegin(), true});
+    return out.size() <= limit;
+  };
+  if (!open(v)) return std::nullopt;
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    if (f.it == f.node->cend()) {
+      out += f.node->is_array() ? ']' : '}';
+      stack.pop_back();
+      if (out.size() > limit) return std::nullopt;
+      continue;
+    }
+    if (!f.first) out += ',';
+    f.first = false;
+    if (f.node->is_object()) {
+      if (!scalar(json(f.it.key()))) return std::nullopt;
+      out += ':';
+    }
+    const json& child = *f.it;
+    ++f.it;  // before open(), whose push_back may move `f`
+    if (!open(child)) return std::nullopt;
+  }
+  return out;
 }
 
 std::string JoinQuoted(const std::vector<std::string>& items, std::string_view quote) {
@@ -164,6 +340,11 @@ std::string JoinQuoted(const std::vector<std::string>& items, std::string_view q
 }
 
 }  // namespace
+
+std::optional<std::string> SuggestClosest(std::string_view word,
+                                          const std::vector<std::string>& candidates) {
+  return ClosestMatch(word, candidates);
+}
 
 std::string JsonPathJoin(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
@@ -221,11 +402,12 @@ void Section::AllowOnly(const std::vector<std::string>& allowed) const {
   for (const auto& [key, value] : j_.items()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     if (const auto guess = ClosestMatch(key, allowed))
-      throw InputError::Detail(file_, path_,
-                               fmt::format("unknown key '{}' (did you mean '{}'?)", key, *guess));
-    throw InputError::Detail(
-        file_, path_,
-        fmt::format("unknown key '{}' (valid keys: {})", key, JoinQuoted(allowed, "'")));
+      throw InputError::Detail(
+          file_, path_,
+          fmt::format("unknown key '{}' (did you mean '{}'?)", CutForMessage(key), *guess));
+    throw InputError::Detail(file_, path_,
+                             fmt::format("unknown key '{}' (valid keys: {})", CutForMessage(key),
+                                         JoinQuoted(allowed, "'")));
   }
 }
 
@@ -234,8 +416,8 @@ void Section::AllowOnlyFor(const std::vector<std::string>& allowed,
   for (const auto& [key, value] : j_.items()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     throw InputError::Detail(file_, path_,
-                             fmt::format("key '{}' does not apply to {} (valid keys: {})", key,
-                                         context, JoinQuoted(allowed, "'")));
+                             fmt::format("key '{}' does not apply to {} (valid keys: {})",
+                                         CutForMessage(key), context, JoinQuoted(allowed, "'")));
   }
 }
 
@@ -282,7 +464,7 @@ std::string Section::Choice(std::string_view key, const std::vector<std::string>
   if (!Has(key) && fallback) return *fallback;
   const std::string s = String(key);
   if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
-  std::string found = fmt::format("\"{}\"", s);
+  std::string found = fmt::format("\"{}\"", CutForMessage(s));
   if (const auto guess = ClosestMatch(s, choices))
     found += fmt::format(" (did you mean \"{}\"?)", *guess);
   throw InputError(file_, PathOf(key), fmt::format("one of {}", JoinQuoted(choices, "\"")), found);
@@ -313,6 +495,12 @@ InputError Section::Detail(std::string_view key, const std::string& detail) cons
   return InputError::Detail(file_, key.empty() ? path_ : PathOf(key), detail);
 }
 
+std::string CutForMessage(std::string_view text) {
+  if (text.size() <= kMaxEchoedKeyBytes) return std::string(text);
+  return fmt::format("{}... ({} bytes)", text.substr(0, Utf8Prefix(text, kMaxEchoedKeyBytes)),
+                     text.size());
+}
+
 std::string DescribeJsonValue(const json& v) {
   switch (v.type()) {
     case json::value_t::null:
@@ -320,10 +508,13 @@ std::string DescribeJsonValue(const json& v) {
     case json::value_t::boolean:
       return fmt::format("a boolean {}", v.get<bool>() ? "true" : "false");
     case json::value_t::string: {
-      // Long strings are cut so that the message stays one line.
-      const std::string d = v.dump();
-      if (d.size() <= 42) return fmt::format("a string {}", d);
-      return fmt::format("a string {}...\"", d.substr(0, 38));
+      // Long strings are cut so that the message stays one line (and short: only a prefix is
+      // dumped), at a UTF-8 character boundary.
+      const std::string& s = v.get_ref<const std::string&>();
+      const std::string d =
+          json(s.substr(0, Utf8Prefix(s, 64))).dump(-1, ' ', false, json::error_handler_t::replace);
+      if (d.size() <= 42 && s.size() <= 64) return fmt::format("a string {}", d);
+      return fmt::format("a string {}...\"", d.substr(0, Utf8Prefix(d, 38)));
     }
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
@@ -332,8 +523,7 @@ std::string DescribeJsonValue(const json& v) {
       return fmt::format("a number {}", Num(v.get<double>()));
     case json::value_t::array: {
       if (v.empty()) return "an empty array";
-      const std::string d = v.dump();
-      if (d.size() <= 40) return fmt::format("an array {}", d);
+      if (const auto d = DumpAtMost(v, 40)) return fmt::format("an array {}", *d);
       return fmt::format("an array of {} elements", v.size());
     }
     case json::value_t::object:
@@ -346,30 +536,85 @@ std::string DescribeJsonValue(const json& v) {
 }
 
 json ParseJsonText(const std::string& text, const std::string& file) {
-  DuplicateKeyCheck check(file);
-  try {
-    return json::parse(text, std::ref(check));
-  } catch (const json::parse_error& e) {
-    // e.byte is the 1-based position of the last character read, the one that broke the syntax.
-    const std::size_t pos = e.byte == 0 ? 0 : e.byte - 1;
-    const auto [line, column] = LineColumn(text, pos);
-    throw InputError::Detail(file, "",
-                             fmt::format("invalid JSON at line {}, column {}: {}", line, column,
-                                         ParseErrorDetail(e.what())));
+  // nlohmann takes a NUL byte for the end of the input ("unexpected end of input"); JSON never
+  // has one (not even in a string), and a UTF-16 file is full of them: say so.
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    const auto [line, column] = LineColumn(text, nul);
+    throw InputError::Detail(
+        file, "",
+        fmt::format("invalid JSON at line {}, column {}: a NUL byte (not UTF-8 text: UTF-16, or "
+                    "a binary file?)",
+                    line, column));
   }
+  json root;
+  DomBuilder builder(root);
+  if (json::sax_parse(text, &builder, json::input_format_t::json, /*strict=*/true)) return root;
+  switch (builder.problem()) {
+    case DomBuilder::Problem::kOverflow: {
+      // The parser stops just after the number: point at its first character.
+      const std::size_t len = builder.token().size();
+      const std::size_t end = std::min(builder.position(), text.size());
+      const auto [line, column] = LineColumn(text, end >= len ? end - len : 0);
+      throw InputError::At(file, line, column, builder.path(), "a finite number",
+                           CutToken(builder.token()));
+    }
+    case DomBuilder::Problem::kDepth: {
+      const auto [line, column] = LineColumn(text, NthOpener(text, builder.opener()));
+      throw InputError::DetailAt(
+          file, line, column, builder.path(),
+          fmt::format("arrays and objects nested deeper than {} levels (the input limit)",
+                      kMaxJsonDepth));
+    }
+    case DomBuilder::Problem::kDuplicateKey:
+      throw InputError::Detail(file, builder.path(), builder.message());
+    case DomBuilder::Problem::kSyntax:
+    case DomBuilder::Problem::kNone:
+      break;
+  }
+  // The position is the count of characters read, the last being the one that broke the syntax.
+  const std::size_t pos = builder.position() == 0 ? 0 : builder.position() - 1;
+  const auto [line, column] = LineColumn(text, pos);
+  throw InputError::Detail(file, "",
+                           fmt::format("invalid JSON at line {}, column {}: {}", line, column,
+                                       ParseErrorDetail(builder.message())));
 }
 
 std::string ReadTextFile(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError::Detail(file, "", "cannot open file (it is a directory)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError::Detail(file, "", "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError::Detail(file, "", "cannot read file");
-  return text.str();
+  // stat first: a directory or a device is refused without opening it.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw InputError::Detail(file, "", "cannot open file");
+  if (!S_ISREG(st.st_mode)) throw NotRegular(file, st.st_mode);
+  // O_NONBLOCK: opening a FIFO (which stat cannot tell from a file swapped in after it) for
+  // reading would otherwise wait for a writer forever; fstat then checks what was opened.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw InputError::Detail(file, "", "cannot open file");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  if (::fstat(fd, &st) != 0) throw InputError::Detail(file, "", "cannot read file");
+  if (!S_ISREG(st.st_mode)) throw NotRegular(file, st.st_mode);
+  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  if (size > kMaxInputFileBytes) throw TooLarge(file, size);
+  // Read at most one byte past the limit, in case the file grows while it is read.
+  std::string text;
+  text.resize(static_cast<std::size_t>(size));
+  std::size_t got = 0;
+  char extra[4096];
+  for (;;) {
+    char* dst = got < text.size() ? text.data() + got : extra;
+    const std::size_t room = got < text.size() ? text.size() - got : sizeof extra;
+    const ssize_t n = ::read(fd, dst, room);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError::Detail(file, "", "cannot read file");
+    if (n == 0) break;
+    if (dst == extra) text.append(extra, static_cast<std::size_t>(n));
+    got += static_cast<std::size_t>(n);
+    if (got > kMaxInputFileBytes) throw TooLarge(file, got);
+  }
+  text.resize(got);
+  return text;
 }
 
 json ReadJsonFile(const std::filesystem::path& path) {

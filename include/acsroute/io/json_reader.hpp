@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -19,21 +20,58 @@
 
 namespace acsroute {
 
-/// Parses a JSON text, throwing InputError "FILE: invalid JSON at line L, column C: ..." on a
-/// syntax error. Shared by every reader of user JSON.
+/// The deepest nesting of arrays and objects accepted in input JSON. acsroute's formats need
+/// at most 6 levels (a GeoJSON FeatureCollection's coordinates); the limit leaves room for
+/// any reasonable extension while keeping every recursive walk of a parsed value (copying,
+/// merging, dumping) far from the stack's end. Documented in docs/input-limits.md.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+/// The largest input file read [bytes]: 64 MiB, about 100 times the largest route set we have
+/// met (100 000 candidates of a few hundred bytes each); it bounds the memory a mistaken path
+/// (a disk image, a log) can take. Documented in docs/input-limits.md.
+inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{64} << 20;
+/// Keys and strings longer than this [bytes] are cut in messages ("first 60 bytes... (N
+/// bytes)"), and unknown keys longer than it get no did-you-mean suggestion (no valid key is
+/// longer than 40 characters, and the edit distance costs the product of the lengths).
+inline constexpr std::size_t kMaxEchoedKeyBytes = 60;
+
+/// Parses a JSON text, throwing InputError on:
+/// - a syntax error: "FILE: invalid JSON at line L, column C: ...";
+/// - a number too large for a double (`1e999`, a 400-digit integer):
+///   "FILE:L:C: PATH: expected a finite number, found 1e999" (a long token is cut);
+/// - arrays and objects nested deeper than kMaxJsonDepth:
+///   "FILE:L:C: PATH: arrays and objects nested deeper than 64 levels (the input limit)";
+/// - a key repeated within one object ("FILE: PATH: duplicate key 'k'"): plain JSON would
+///   silently keep the last one.
+/// A UTF-8 byte-order mark before the value is skipped. The parse is iterative (no recursion
+/// on the input's nesting). Shared by every reader of user JSON.
 nlohmann::json ParseJsonText(const std::string& text, const std::string& file);
-/// Reads a user's input file whole. Throws InputError "FILE: cannot open file (it is a
-/// directory)", "FILE: cannot open file" or "FILE: cannot read file". Shared by every reader of
-/// input files (scenarios, route sets, results.jsonl on resume).
+/// Reads a user's input file whole. Only regular files are read: a directory, a FIFO, a device
+/// (/dev/zero) or a socket is refused before anything is read (a FIFO is opened non-blocking,
+/// so that a FIFO without a writer cannot hang the program), and so is a file larger than
+/// kMaxInputFileBytes. Throws InputError "FILE: cannot open file (it is a directory)",
+/// "FILE: cannot open file (it is a FIFO, not a regular file)", "FILE: cannot open file",
+/// "FILE: the file is 83886080 bytes (80.0 MiB), larger than the 64 MiB limit for input files"
+/// or
+/// "FILE: cannot read file". Shared by every reader of input files (scenarios, route sets,
+/// sweeps, results.jsonl on resume).
 std::string ReadTextFile(const std::filesystem::path& path);
-/// Reads a file and parses it (InputError if missing/unreadable: "FILE: cannot open file").
-/// Both readers also reject a key repeated within one object ("FILE: PATH: duplicate key 'k'"):
-/// plain JSON would silently keep the last one.
+/// Reads a file (ReadTextFile) and parses it (ParseJsonText).
 nlohmann::json ReadJsonFile(const std::filesystem::path& path);
+
+/// A key or string for a message: itself if at most kMaxEchoedKeyBytes long, else its first
+/// kMaxEchoedKeyBytes bytes (cut at a UTF-8 character boundary) + "... (N bytes)".
+std::string CutForMessage(std::string_view text);
+
+/// The entry of `candidates` closest to `word` (edit distance with transpositions, ignoring
+/// case) when it is close enough to be a typo of it (distance <= max(2, |word| / 3)); nothing
+/// for a word longer than kMaxEchoedKeyBytes. Used for "did you mean" suggestions.
+std::optional<std::string> SuggestClosest(std::string_view word,
+                                          const std::vector<std::string>& candidates);
 
 /// Short phrase naming a JSON value for the "found ..." part of an InputError:
 /// `a string "6"`, `a number -6`, `a boolean true`, `null`, `an array [1,2]` (or
-/// `an array of N elements` when long), `an object`.
+/// `an array of N elements` when long), `an object`. Its cost is bounded whatever the value's
+/// size or depth (no recursion, no whole dump).
 std::string DescribeJsonValue(const nlohmann::json& value);
 
 /// JSON path of member `key` of the object at `path` ("a.b", or "b" at the top level).
