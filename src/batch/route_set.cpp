@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "acsroute/batch/batch.hpp"
 #include "acsroute/batch/sweep.hpp"
@@ -73,6 +74,17 @@ BatchCandidate MakeCandidate(const json& entry, std::size_t index, const Where& 
   return c;
 }
 
+// Whether the first line of `text` ends inside a JSON value (as the "{" of a pretty-printed
+// document does; a JSON Lines entry, even a bad one, is on its line).
+bool FirstLineIsIncomplete(const std::string& text) {
+  try {
+    ParseJsonText(text.substr(0, text.find('\n')), "");
+  } catch (const InputError& e) {
+    return e.detail().find("unexpected end of input") != std::string::npos;
+  }
+  return false;
+}
+
 // "FILE: invalid JSON at line 1, column C: ..." of a one-line text: the line number is the
 // entry's, already in FILE.
 std::string OneLineJsonError(std::string msg) {
@@ -100,8 +112,13 @@ RouteSet ParseJsonLines(const std::string& text, const std::string& file, const 
       c.index = index;
       c.id = fmt::format("#{}", index);
       c.location = fmt::format("{} (id {})", where.full, c.id);
-      // The message starts with where.full; name the candidate as every other message does.
-      c.error = c.location + OneLineJsonError(e.what()).substr(where.full.size());
+      // Name the candidate as every other message does; the line is the entry's, so only the
+      // column is told.
+      if (e.line() > 0)
+        c.error = fmt::format("{}: column {}: {}{}", c.location, e.column(),
+                              e.json_path().empty() ? "" : e.json_path() + ": ", e.detail());
+      else  // the message starts with where.full
+        c.error = c.location + OneLineJsonError(e.what()).substr(where.full.size());
       set.candidates.push_back(std::move(c));
       wheres.push_back(where);
       continue;
@@ -145,7 +162,13 @@ RouteSet ParseFeatureCollection(const json& doc, const std::string& file, const 
 
 }  // namespace
 
-RouteSet ParseRouteSet(const std::string& text, const std::string& file, const json& base) {
+RouteSet ParseRouteSet(const std::string& text_with_bom, const std::string& file,
+                       const json& base) {
+  // A UTF-8 byte-order mark (some Windows editors write one) is skipped by every format, as
+  // the scenario loader skips it: without this a JSON array would not be recognised by its '['.
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  const std::string text =
+      text_with_bom.rfind(kBom, 0) == 0 ? text_with_bom.substr(kBom.size()) : text_with_bom;
   const std::string trimmed = TrimmedView(text);
   std::vector<Where> wheres;
   RouteSet set;
@@ -166,10 +189,16 @@ RouteSet ParseRouteSet(const std::string& text, const std::string& file, const j
   } else {
     // One document (a FeatureCollection, or a single entry spread over lines) or JSON Lines.
     std::optional<json> whole;
+    std::optional<InputError> whole_error;
     try {
       whole = ParseJsonText(text, file);
-    } catch (const InputError&) {
+    } catch (const InputError& e) {
+      whole_error = e;
     }
+    // A document spread over lines whose first line is not a value by itself (a pretty-printed
+    // FeatureCollection with a bad number) is one bad document, not JSON Lines: report it
+    // once, with its line and column, rather than as an error row per line.
+    if (whole_error && FirstLineIsIncomplete(trimmed)) throw *whole_error;
     if (whole && whole->is_object() && whole->value("type", json()) == "FeatureCollection") {
       set = ParseFeatureCollection(*whole, file, base, wheres);
     } else if (whole && trimmed.find('\n') != std::string::npos) {
