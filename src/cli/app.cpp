@@ -1,5 +1,12 @@
 #include "app.hpp"
 
+#include <fmt/format.h>
+
+#include <string>
+#include <vector>
+
+#include "acsroute/io/json_reader.hpp"
+
 namespace acsroute::cli {
 
 void BuildApp(CLI::App& app, CliState& state) {
@@ -35,6 +42,37 @@ void BuildApp(CLI::App& app, CliState& state) {
              state.gains);
   SetupBatch(*app.add_subcommand("batch", "check, tune and confirm a set of candidate routes"),
              state.batch);
+}
+
+int ReportParseError(CLI::App& app, const CLI::ParseError& e) {
+  // CLI11 checks that a subcommand was given before it complains about unexpected arguments,
+  // so a misspelt command is only "A subcommand is required": name it, and suggest the closest.
+  if (e.get_exit_code() != 0 && app.get_subcommands().empty()) {
+    std::vector<std::string> names;
+    const CLI::App& all = app;
+    for (const CLI::App* sub : all.get_subcommands([](const CLI::App*) { return true; }))
+      names.push_back(sub->get_name());
+    std::string list;
+    for (const std::string& n : names) {
+      if (!list.empty()) list += ", ";
+      list += n;
+    }
+    const std::vector<std::string> rest = app.remaining();
+    std::string msg;
+    if (rest.empty()) {
+      msg = fmt::format("a command is required; commands are: {}", list);
+    } else if (rest.front().rfind('-', 0) == 0) {
+      msg = fmt::format("unknown option '{}' before the command; commands are: {}",
+                        CutForMessage(rest.front()), list);
+    } else {
+      const auto guess = SuggestClosest(rest.front(), names);
+      msg = fmt::format("unknown command '{}'{}; commands are: {}", CutForMessage(rest.front()),
+                        guess ? fmt::format(" (did you mean '{}'?)", *guess) : "", list);
+    }
+    fmt::print(stderr, "error: {}\nRun with --help for more information.\n", msg);
+    return kBadInput;
+  }
+  return app.exit(e) == 0 ? kOk : kBadInput;
 }
 
 int Dispatch(const CLI::App& app, const CliState& state) {

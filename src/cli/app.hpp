@@ -24,6 +24,12 @@ struct CliState {
 /// (which must outlive `app`). Runs nothing and reads no file.
 void BuildApp(CLI::App& app, CliState& state);
 
+/// Reports a parse error of an app built by BuildApp on stderr and returns the exit code: 0 for
+/// --help and --version, else kBadInput. Where CLI11 would only say "A subcommand is required",
+/// names what was given instead: "unknown command 'chek' (did you mean 'check'?); commands are:
+/// reference, check, ...".
+int ReportParseError(CLI::App& app, const CLI::ParseError& e);
+
 /// Runs the subcommand `app` parsed (after app.parse succeeded) with the options in `state`;
 /// returns the process exit code (ExitCode). Throws what the subcommand throws (InputError...).
 int Dispatch(const CLI::App& app, const CliState& state);

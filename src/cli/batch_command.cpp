@@ -7,6 +7,7 @@
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/progress.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace acsroute::cli {
 
@@ -17,8 +18,8 @@ void SetupBatch(CLI::App& app, BatchOptions& opt) {
   app.add_option("--base", opt.base, "base scenario the entries override (RFC 7386 merge patch)");
   app.add_option("--out", opt.out, "output directory (results.jsonl, summary.csv, reports)")
       ->capture_default_str();
-  app.add_option("--threads", opt.threads, "worker threads (0: one per core)")
-      ->check(CLI::NonNegativeNumber)
+  app.add_option("--threads", opt.threads, "worker threads (0: one per core; at most 256)")
+      ->check(IntegerIn(kThreadsRange))
       ->capture_default_str();
   app.add_option("--shard", opt.shard, "take candidates with index % N == I (0 <= I < N)")
       ->capture_default_str();

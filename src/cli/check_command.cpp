@@ -4,6 +4,7 @@
 #include "acsroute/io/feasibility_io.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace acsroute::cli {
 
@@ -12,7 +13,7 @@ void SetupCheck(CLI::App& app, CheckOptions& opt) {
   app.add_flag("--json", opt.json, "print the result as JSON (stable keys, units in names)");
   app.add_option("--sample-interval", opt.sample_interval_s,
                  "seconds between evaluations along the reference (peaks are refined between)")
-      ->check(CLI::PositiveNumber)
+      ->check(NumberIn(FeasibilityOptions::kSampleIntervalRange, "s"))
       ->capture_default_str();
 }
 

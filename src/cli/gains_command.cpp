@@ -4,6 +4,7 @@
 #include "acsroute/io/atomic_file.hpp"
 #include "acsroute/io/progress.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace acsroute::cli {
 
@@ -12,8 +13,8 @@ void SetupGains(CLI::App& app, GainsOptions& opt) {
   app.add_option("--csv", opt.csv, "write the table as CSV");
   app.add_option("--md", opt.md, "write the table as Markdown");
   app.add_option("--json", opt.json, "write the table as JSON");
-  app.add_option("--threads", opt.threads, "worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", opt.threads, "worker threads (0: all cores; at most 256)")
+      ->check(IntegerIn(kThreadsRange));
 }
 
 int RunGains(const GainsOptions& opt) {

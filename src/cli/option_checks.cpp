@@ -1,0 +1,57 @@
+#include "option_checks.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <string_view>
+#include <system_error>
+
+#include "acsroute/io/json_reader.hpp"
+
+namespace acsroute::cli {
+namespace {
+
+// The argument for "found ...": quoted when it is not a number, cut when long.
+std::string Found(const std::string& text) { return fmt::format("'{}'", CutForMessage(text)); }
+
+}  // namespace
+
+CLI::Validator NumberIn(const Range& range, const std::string& unit) {
+  const std::string expected = unit.empty() ? range.Describe() : range.Describe() + " " + unit;
+  return CLI::Validator(
+      [range, expected](std::string& text) -> std::string {
+        double v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (ec == std::errc::result_out_of_range && ptr == end)  // 1e999
+          return fmt::format("expected {}, found {}", expected, CutForMessage(text));
+        if (ec != std::errc() || ptr != end || text.empty())
+          return fmt::format("expected {}, found {}", expected, Found(text));
+        if (!std::isfinite(v) || !range.Contains(v))
+          return fmt::format("expected {}, found {}", expected, text);
+        return "";
+      },
+      expected);
+}
+
+CLI::Validator IntegerIn(const Range& range) {
+  std::string expected = range.Describe();
+  if (expected.rfind("a number", 0) == 0) expected.replace(0, 8, "an integer");
+  return CLI::Validator(
+      [range, expected](std::string& text) -> std::string {
+        long long v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (ec == std::errc::result_out_of_range && ptr == end)
+          return fmt::format("expected {}, found {}", expected, CutForMessage(text));
+        if (ec != std::errc() || ptr != end || text.empty())
+          return fmt::format("expected {}, found {}", expected, Found(text));
+        if (!range.Contains(static_cast<double>(v)))
+          return fmt::format("expected {}, found {}", expected, text);
+        return "";
+      },
+      expected);
+}
+
+}  // namespace acsroute::cli
