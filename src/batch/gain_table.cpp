@@ -53,7 +53,7 @@ Sweep LoadSweep(const std::filesystem::path& path) {
   if (!doc.is_object()) throw InputError(file, "", "an object", DescribeJsonValue(doc));
   for (const auto& [k, v] : doc.items())
     if (k != "base" && k != "confirm" && k != "axes" && k != "description")
-      throw InputError::Detail(file, k,
+      throw InputError::Detail(file, CutForMessage(k),
                                "unknown key (expected \"base\", \"confirm\", \"axes\", "
                                "\"description\")");
   Sweep s;
@@ -73,7 +73,7 @@ Sweep LoadSweep(const std::filesystem::path& path) {
     throw InputError(file, "axes", "a non-empty object of sweep axes",
                      doc.contains("axes") ? DescribeJsonValue(doc["axes"]) : "nothing");
   for (const auto& [name, v] : doc["axes"].items()) {
-    const std::string p = "axes." + name;
+    const std::string p = "axes." + CutForMessage(name);
     SweepAxis a;
     a.name = name;
     if (v.is_array()) {
@@ -96,7 +96,7 @@ Sweep LoadSweep(const std::filesystem::path& path) {
       if (v.empty()) throw InputError(file, p, "at least one labelled patch", "an empty object");
       for (const auto& [label, patch] : v.items()) {
         if (!patch.is_object())
-          throw InputError(file, p + "." + label, "a merge patch (an object)",
+          throw InputError(file, p + "." + CutForMessage(label), "a merge patch (an object)",
                            DescribeJsonValue(patch));
         a.labels.push_back(label);
         a.patches.push_back(patch);
