@@ -118,6 +118,9 @@ if(ACSROUTE_BUILD_TESTS)
     ACSROUTE_CLI_PATH="$<TARGET_FILE:acsroute>"
     ACSROUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_dependencies(acsroute_tests acsroute)
+  # One test per case of the malformed-input corpus: a new case must re-run the discovery.
+  set_property(SOURCE tests/cli/malformed_input_test.cpp APPEND PROPERTY OBJECT_DEPENDS
+               ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/malformed/cases.json)
   gtest_discover_tests(acsroute_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
                        DISCOVERY_TIMEOUT 60)
 

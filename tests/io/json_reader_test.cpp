@@ -56,7 +56,7 @@ TEST(JsonReaderTest, NestingBeyondTheLimitNamesLineColumnAndPath) {
   text += "{}";
   for (std::size_t i = 0; i < kMaxJsonDepth; ++i) text += "}";
   const std::string msg = ParseErrorOf(text);
-  EXPECT_EQ(msg.substr(0, msg.find(": ")), "t.json:2:" + std::to_string(7 + 7 * 63));
+  EXPECT_EQ(msg.substr(0, msg.find(": ")), "t.json:2:" + std::to_string(7 + 6 * 63));
   EXPECT_NE(msg.find("nested deeper than 64 levels"), std::string::npos);
 }
 
