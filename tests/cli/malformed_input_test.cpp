@@ -87,7 +87,12 @@ fs::path MakeInput(const json& c, const fs::path& dir) {
     std::string text;
     for (const json& seg : c.at("generate")) {
       const std::string unit = seg.at(0).get<std::string>();
-      for (auto i = seg.at(1).get<std::size_t>(); i > 0; --i) text += unit;
+      const auto count = seg.at(1).get<std::size_t>();
+      if (unit.size() == 1) {
+        text.append(count, unit[0]);  // 16 MB keys: one allocation, not 16 million appends
+      } else {
+        for (std::size_t i = 0; i < count; ++i) text += unit;
+      }
     }
     WriteText(in, text);
   } else if (c.contains("file")) {
