@@ -45,7 +45,9 @@ CLI::Validator IntegerIn(const Range& range) {
         const auto [ptr, ec] = std::from_chars(text.data(), end, v);
         if (ec == std::errc::result_out_of_range && ptr == end)
           return fmt::format("expected {}, found {}", expected, CutForMessage(text));
-        if (ec != std::errc() || ptr != end || text.empty())
+        // A leading zero is refused: CLI11 then reads the text with base 0, "010" as octal 8.
+        const bool leading_zero = text.size() > 1 && (text[0] == '0' || text.rfind("-0", 0) == 0);
+        if (ec != std::errc() || ptr != end || text.empty() || leading_zero)
           return fmt::format("expected {}, found {}", expected, Found(text));
         if (!range.Contains(static_cast<double>(v)))
           return fmt::format("expected {}, found {}", expected, text);

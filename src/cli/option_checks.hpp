@@ -21,8 +21,8 @@ inline constexpr Range kThreadsRange = Range::Closed(0, 256);
 /// A validator admitting a finite number in `range` (never nan or inf, no trailing text);
 /// `unit` (e.g. "s") follows the range in the message. The whole text must be the number.
 CLI::Validator NumberIn(const Range& range, const std::string& unit = "");
-/// A validator admitting a decimal integer in `range`: "expected an integer in [0, 256],
-/// found 1000000".
+/// A validator admitting a decimal integer in `range`, without leading zeros: "expected an
+/// integer in [0, 256], found 1000000".
 CLI::Validator IntegerIn(const Range& range);
 
 }  // namespace acsroute::cli
