@@ -25,9 +25,10 @@ namespace acsroute {
 /// any reasonable extension while keeping every recursive walk of a parsed value (copying,
 /// merging, dumping) far from the stack's end. Documented in docs/input-limits.md.
 inline constexpr std::size_t kMaxJsonDepth = 64;
-/// The largest input file read [bytes]: 64 MiB, about 100 times the largest route set we have
-/// met (100 000 candidates of a few hundred bytes each); it bounds the memory a mistaken path
-/// (a disk image, a log) can take. Documented in docs/input-limits.md.
+/// The largest input file read [bytes]: 64 MiB, room for a route set of some 200 000
+/// candidates of a few hundred bytes each; since the parsed value takes several times the
+/// text's size, it bounds the memory a mistaken path (a disk image, a log) can take.
+/// Documented in docs/input-limits.md.
 inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{64} << 20;
 /// Keys and strings longer than this [bytes] are cut in messages ("first 60 bytes... (N
 /// bytes)"), and unknown keys longer than it get no did-you-mean suggestion (no valid key is
@@ -46,14 +47,17 @@ inline constexpr std::size_t kMaxEchoedKeyBytes = 60;
 /// on the input's nesting). Shared by every reader of user JSON.
 nlohmann::json ParseJsonText(const std::string& text, const std::string& file);
 /// Reads a user's input file whole. Only regular files are read: a directory, a FIFO, a device
-/// (/dev/zero) or a socket is refused before anything is read (a FIFO is opened non-blocking,
-/// so that a FIFO without a writer cannot hang the program), and so is a file larger than
-/// kMaxInputFileBytes. Throws InputError "FILE: cannot open file (it is a directory)",
-/// "FILE: cannot open file (it is a FIFO, not a regular file)", "FILE: cannot open file",
-/// "FILE: the file is 83886080 bytes (80.0 MiB), larger than the 64 MiB limit for input files"
-/// or
-/// "FILE: cannot read file". Shared by every reader of input files (scenarios, route sets,
-/// sweeps, results.jsonl on resume).
+/// (/dev/zero) or a socket is refused before anything is read (the file is opened non-blocking
+/// and checked again, so that one swapped for a FIFO cannot hang the program), and so is a file
+/// larger than kMaxInputFileBytes. Throws InputError:
+/// - "FILE: cannot open file (it is a directory)";
+/// - "FILE: cannot open file (it is a FIFO, not a regular file)" (a character device...);
+/// - "FILE: cannot open file" (missing, no permission);
+/// - "FILE: the file is 83886080 bytes (80.0 MiB), larger than the 64 MiB limit for input
+///   files";
+/// - "FILE: cannot read file".
+/// Shared by every reader of input files (scenarios, route sets, sweeps, results.jsonl on
+/// resume).
 std::string ReadTextFile(const std::filesystem::path& path);
 /// Reads a file (ReadTextFile) and parses it (ParseJsonText).
 nlohmann::json ReadJsonFile(const std::filesystem::path& path);
