@@ -1,0 +1,89 @@
+#include "app.hpp"
+
+#include <fmt/format.h>
+
+#include <string>
+#include <vector>
+
+#include "acsroute/io/json_reader.hpp"
+
+namespace acsroute::cli {
+
+void BuildApp(CLI::App& app, CliState& state) {
+  app.description(
+      "acsroute: route-imaging feasibility and ACS design sizing for push-broom Earth-observation "
+      "satellites (Mashtakov & Tkachev, Keldysh preprint 18, 2016)");
+  app.set_version_flag("--version", "acsroute 0.1.0");
+  app.require_subcommand(1);
+
+  SetupReference(
+      *app.add_subcommand("reference", "synthesise the reference attitude motion (paper sec. 2)"),
+      state.reference);
+  SetupCheck(*app.add_subcommand("check",
+                                 "feasibility screen: curvature bound, wheel torque and "
+                                 "momentum, geometry, with margins"),
+             state.check);
+  SetupSimulate(*app.add_subcommand("simulate",
+                                    "closed-loop nonlinear simulation under law (7) "
+                                    "with disturbances and actuator limits"),
+                state.simulate);
+  SetupTune(
+      *app.add_subcommand("tune",
+                          "choose the PD gains of law (7) from the analytic bounds (NLopt and "
+                          "Ipopt) and confirm them by simulation"),
+      state.tune);
+  SetupRun(*app.add_subcommand("run",
+                               "the whole pipeline: check, tune (unless the scenario gives gains), "
+                               "simulate, and an HTML/Markdown report"),
+           state.run);
+  SetupGains(*app.add_subcommand("gains",
+                                 "gain table over a sweep of targets, disturbances and designs "
+                                 "(one tuned and confirmed design per cell)"),
+             state.gains);
+  SetupBatch(*app.add_subcommand("batch", "check, tune and confirm a set of candidate routes"),
+             state.batch);
+}
+
+int ReportParseError(CLI::App& app, const CLI::ParseError& e) {
+  // CLI11 checks that a subcommand was given before it complains about unexpected arguments,
+  // so a misspelt command is only "A subcommand is required": name it, and suggest the closest.
+  if (e.get_exit_code() != 0 && app.get_subcommands().empty()) {
+    std::vector<std::string> names;
+    const CLI::App& all = app;
+    for (const CLI::App* sub : all.get_subcommands([](const CLI::App*) { return true; }))
+      names.push_back(sub->get_name());
+    std::string list;
+    for (const std::string& n : names) {
+      if (!list.empty()) list += ", ";
+      list += n;
+    }
+    const std::vector<std::string> rest = app.remaining();
+    std::string msg;
+    if (rest.empty()) {
+      msg = fmt::format("a command is required; commands are: {}", list);
+    } else if (rest.front().rfind('-', 0) == 0) {
+      msg = fmt::format("unknown option '{}' before the command; commands are: {}",
+                        CutForMessage(rest.front()), list);
+    } else {
+      const auto guess = SuggestClosest(rest.front(), names);
+      msg = fmt::format("unknown command '{}'{}; commands are: {}", CutForMessage(rest.front()),
+                        guess ? fmt::format(" (did you mean '{}'?)", *guess) : "", list);
+    }
+    fmt::print(stderr, "error: {}\nRun with --help for more information.\n", msg);
+    return kBadInput;
+  }
+  return app.exit(e) == 0 ? kOk : kBadInput;
+}
+
+int Dispatch(const CLI::App& app, const CliState& state) {
+  if (app.got_subcommand("reference")) return RunReference(state.reference);
+  if (app.got_subcommand("check")) return RunCheck(state.check);
+  if (app.got_subcommand("simulate")) return RunSimulate(state.simulate);
+  if (app.got_subcommand("tune")) return RunTune(state.tune);
+  if (app.got_subcommand("gains")) return RunGains(state.gains);
+  if (app.got_subcommand("run")) return RunRun(state.run);
+  if (app.got_subcommand("batch")) return RunBatch(state.batch);
+  return kBadInput;
+}
+
+}  // namespace acsroute::cli
