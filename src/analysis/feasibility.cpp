@@ -106,6 +106,23 @@ std::string Where(const EarthModel& earth, double t, const Eigen::Vector3d& p_Eo
                      std::abs(g.lon) * kDegPerRad, g.lon >= 0 ? "E" : "W");
 }
 
+/// Largest spacing [s] of the screen's evaluations the reference's dynamics allow: ten
+/// evaluations per route feature (Route::FeatureScale, a parameter interval) at the fastest
+/// p' of the reference, and ten per radian of orbit (the attitude follows the orbit too). A
+/// sinusoidal peak sampled 0.1 rad apart is found within 1 - cos(0.05) = 0.13 % before the
+/// golden-section refinement; the paper spans allow 4.8 s (l = 3000) to 14 s (l = 1000), above
+/// the default 1 s, which therefore evaluates exactly as before.
+double ScreenInterval(const ReferenceGenerator& gen, const ReferenceTrajectory& traj) {
+  constexpr double kPerFeature = 10;
+  double p_dot_max = 0;
+  for (const ReferenceTrajectory::Node& n : traj.nodes)
+    p_dot_max = std::max(p_dot_max, std::abs(n.p_dot));
+  const double orbit = gen.orbit().period() / (2 * kPi);
+  const double route = p_dot_max > 0 ? gen.route().FeatureScale() / p_dot_max
+                                     : std::numeric_limits<double>::infinity();
+  return std::min(orbit, route) / kPerFeature;
+}
+
 }  // namespace
 
 void FeasibilityOptions::Validate() const {
@@ -148,6 +165,16 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
   ReferenceOptions o = reference_options;
   o.sample_interval = options.sample_interval;
   o.step = std::min(options.step, options.sample_interval);
+  // The screen's own grid, checked here so that the message names the screen's options.
+  const ReferenceOptions::Size size = o.EstimateSize(gen.orbit().period());
+  const std::string span = fmt::format("span {:.6g} s", size.span);
+  CheckWork("the screen's reference", size.samples, "samples",
+            fmt::format("{} / check.sample_interval_s {:.6g}", span, o.sample_interval),
+            o.work.max_reference_samples, "limits.max_reference_samples",
+            "raise --sample-interval or the limit");
+  CheckWork("the screen's reference", size.steps, "RK4 steps",
+            fmt::format("{} / check.step_s {:.6g}", span, o.step), o.work.max_reference_steps,
+            "limits.max_reference_steps", "raise --sample-interval or the limit");
   return CheckFeasibility(gen, SynthesizeReference(gen, o), reference_options, spacecraft,
                           disturbances, options);
 }
@@ -172,8 +199,10 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
   // torque the assembly can deliver about every body axis (sec. 3.5).
   res.omega_max = OmegaMax(ctx.J_true, BodyAxisTorqueCapability(wheels).minCoeff());
 
-  // The screen's grid: every k-th sample of the reference, k from the screen's sample interval
-  // (peaks are refined between them on the exact reference), and the last sample.
+  // The screen's grid: every k-th sample of the reference, k from the screen's sample interval,
+  // and the last sample; then, wherever two of them are further apart than the route's dynamics
+  // allow (ScreenInterval), evaluation points in between on the exact reference, so that a
+  // coarse sample interval cannot step over a peak. Peaks are refined between grid points.
   std::vector<ReferenceSample> S;
   {
     const auto& all = traj.samples;
@@ -182,8 +211,28 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
         dt > 0 ? std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(
                                               std::min(options.sample_interval / dt, 1e9))))
                : 1;
-    for (std::size_t k = 0; k < all.size(); k += stride) S.push_back(all[k]);
-    if (!all.empty() && (all.size() - 1) % stride != 0) S.push_back(all.back());
+    std::vector<std::size_t> picked;
+    for (std::size_t k = 0; k < all.size(); k += stride) picked.push_back(k);
+    if (!all.empty() && (all.size() - 1) % stride != 0) picked.push_back(all.size() - 1);
+    const double h_max = ScreenInterval(gen, traj);
+    // Count first: the subdivision is work the caps bound like the reference's own samples.
+    double count = static_cast<double>(picked.size());
+    for (std::size_t m = 1; m < picked.size(); ++m)
+      count += std::max(0.0, std::ceil((all[picked[m]].t - all[picked[m - 1]].t) / h_max) - 1);
+    CheckWork("the screen", count, "evaluations",
+              fmt::format("span {:.6g} s at most {:.6g} s apart (route feature scale)",
+                          all.empty() ? 0.0 : all.back().t - all.front().t, h_max),
+              reference_options.work.max_reference_samples, "limits.max_reference_samples",
+              "raise the limit");
+    S.reserve(static_cast<std::size_t>(count));
+    for (std::size_t m = 0; m < picked.size(); ++m) {
+      if (m > 0) {
+        const double t0 = all[picked[m - 1]].t, gap = all[picked[m]].t - t0;
+        const double parts = std::ceil(gap / h_max);
+        for (double j = 1; j < parts; ++j) S.push_back(traj.At(gen, t0 + gap * (j / parts)));
+      }
+      S.push_back(all[picked[m]]);
+    }
   }
   const std::size_t n = S.size();
   std::vector<Demand> dem(n);
@@ -394,31 +443,36 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
     off.margin = UpperMargin(off.value, off.limit);
     sz.margin = LowerMargin(sz.value, sz.limit);
     tg.margin = LowerMargin(tg.value, tg.limit);
-    Check span{"span",
-               res.reference.duration,
-               std::isnan(reference_options.duration) ? res.reference.duration
-                                                      : reference_options.duration,
-               "s",
-               std::nullopt,
-               true,
-               true,
-               0,
-               0,
-               {},
+    // The span's worst point is where the covered span ends: the last sample, or, if the
+    // synthesis stopped, where it stopped (the route's end p_end when the route ran out).
+    const double requested = std::isnan(reference_options.duration) ? res.reference.duration
+                                                                    : reference_options.duration;
+    Check span{"span", res.reference.duration, requested, "s", std::nullopt, true, true, 0, 0, {},
                {}};
-    span.margin = LowerMargin(span.value, span.limit);
-    from_failure(span, GeometryFailureKind::kRouteEnded, 1.0);
-    if (gf && gf->kind == GeometryFailureKind::kRouteEnded)
-      span.value = gf->t - reference_options.t_start;
-    if (gf && gf->kind != GeometryFailureKind::kRouteEnded) {
-      // The reference stopped early for another reason: the span is not covered either.
+    if (!S.empty()) {
+      span.worst_t = S.back().t;
+      span.worst_p = S.back().p;
+      span.worst_p_EoT_E = S.back().p_EoT_E;
+    }
+    if (gf) {
       span.passed = false;
       span.value = gf->t - reference_options.t_start;
       span.worst_t = gf->t;
-      span.reason = fmt::format(
-          "the reference covers only {:.1f} s of the {:.1f} s span (geometry "
-          "failure at t = {:.1f} s)",
-          span.value, span.limit, gf->t);
+      span.worst_p = gf->kind == GeometryFailureKind::kRouteEnded
+                         ? gen.route().p_end()
+                         : std::clamp(gf->p, gen.route().p_begin(), gen.route().p_end());
+      span.worst_p_EoT_E = gen.route().Evaluate(span.worst_p).c[0];
+      span.reason = gf->kind == GeometryFailureKind::kRouteEnded
+                        ? gf->message
+                        : fmt::format(
+                              "the reference covers only {:.1f} s of the {:.1f} s span (geometry "
+                              "failure at t = {:.1f} s)",
+                              span.value, span.limit, gf->t);
+    } else if (span.value < span.limit * (1 - 1e-9)) {
+      // A reference that stops short without a failure (one synthesised elsewhere, or cut).
+      span.passed = false;
+      span.reason = fmt::format("the reference covers only {:.1f} s of the {:.1f} s span",
+                                span.value, span.limit);
     }
     span.margin = LowerMargin(span.value, span.limit);
     for (Check* c : {&vis, &off, &sz, &tg, &span}) add(*c);

@@ -15,7 +15,9 @@
 #include "acsroute/io/csv.hpp"
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/json_number.hpp"
+#include "acsroute/io/json_reader.hpp"
 #include "acsroute/io/scenario.hpp"
+#include "acsroute/math/work_limits.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
 
 namespace acsroute {
@@ -41,21 +43,23 @@ double Nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
 }  // namespace
 
-std::size_t Sweep::cells() const {
-  std::size_t n = 1;
-  for (const SweepAxis& a : axes) n *= a.labels.size();
-  return axes.empty() ? 1 : n;
+double Sweep::CellCount() const {
+  double n = 1;
+  for (const SweepAxis& a : axes) n *= static_cast<double>(a.labels.size());
+  return n;
 }
+
+std::size_t Sweep::cells() const { return static_cast<std::size_t>(CellCount()); }
 
 Sweep LoadSweep(const std::filesystem::path& path) {
   const json doc = ReadJsonFile(path);
   const std::string file = path.string();
   if (!doc.is_object()) throw InputError(file, "", "an object", DescribeJsonValue(doc));
   for (const auto& [k, v] : doc.items())
-    if (k != "base" && k != "confirm" && k != "axes" && k != "description")
+    if (k != "base" && k != "confirm" && k != "axes" && k != "description" && k != "limits")
       throw InputError::Detail(file, k,
                                "unknown key (expected \"base\", \"confirm\", \"axes\", "
-                               "\"description\")");
+                               "\"description\", \"limits\")");
   Sweep s;
   s.file = file;
   if (!doc.contains("base") || !doc["base"].is_string())
@@ -106,6 +110,23 @@ Sweep LoadSweep(const std::filesystem::path& path) {
                        DescribeJsonValue(v));
     }
     s.axes.push_back(std::move(a));
+  }
+  if (doc.contains("limits")) {
+    const Section limits(doc["limits"], "limits", file);
+    limits.AllowOnly({"max_cells"});
+    s.max_cells = limits.Number("max_cells", WorkLimits::kCapRange, s.max_cells);
+  }
+  // Before anything is allocated per cell: a product of many axes overflows any integer.
+  std::string sizes;
+  for (std::size_t k = 0; k < s.axes.size(); ++k)
+    sizes += k == 8  ? " x ..."
+             : k > 8 ? ""
+                     : fmt::format("{}{}", k ? " x " : "", s.axes[k].labels.size());
+  try {
+    CheckWork("the sweep", s.CellCount(), "cells", fmt::format("{} axes: {}", s.axes.size(), sizes),
+              s.max_cells, "limits.max_cells", "split the sweep or raise the limit");
+  } catch (const WorkLimitError& e) {
+    throw InputError::Detail(file, "axes", e.what());
   }
   return s;
 }

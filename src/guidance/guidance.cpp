@@ -78,6 +78,37 @@ void ReferenceOptions::Validate() const {
   // The limit is kept in radians, its range (as the scenario writes it) in degrees.
   CheckInRange("limits.max_off_nadir_deg", max_off_nadir * kDegPerRad, kMaxOffNadirDegRange);
   CheckInRange("limits.min_sin_zeta", min_sin_zeta, kMinSinZetaRange);
+  work.Validate();
+}
+
+ReferenceOptions::Size ReferenceOptions::EstimateSize(double until_route_end_span) const {
+  Size z;
+  z.span = std::isnan(duration) ? until_route_end_span : duration;
+  // The synthesis' own grid (SynthesizeReference): whole intervals with the same 1e-9 slack,
+  // n_sub steps each, then the rest of the span to its end sample, if any.
+  const double intervals = std::floor(z.span / sample_interval + 1e-9);
+  const double n_sub = std::max(1.0, std::ceil(sample_interval / step - 1e-9));
+  const double rest = z.span - intervals * sample_interval;
+  const bool end_sample = !std::isnan(duration) && rest > 1e-9 * z.span;
+  z.samples = intervals + 1 + (end_sample ? 1 : 0);
+  z.steps = intervals * n_sub + (end_sample ? std::max(1.0, std::ceil(rest / step - 1e-9)) : 0);
+  return z;
+}
+
+void ReferenceOptions::CheckSize(double until_route_end_span) const {
+  const Size z = EstimateSize(until_route_end_span);
+  const std::string span =
+      std::isnan(duration)
+          ? fmt::format("until the route ends, at most one orbit period {:.6g} s", z.span)
+          : fmt::format("imaging.duration_s {:.6g}", z.span);
+  CheckWork("the reference", z.samples, "samples",
+            fmt::format("{} / imaging.sample_interval_s {:.6g}", span, sample_interval),
+            work.max_reference_samples, "limits.max_reference_samples",
+            "raise imaging.sample_interval_s, shorten the span or raise the limit");
+  CheckWork("the reference's p-equation", z.steps, "RK4 steps",
+            fmt::format("{} / imaging.step_s {:.6g}", span, step), work.max_reference_steps,
+            "limits.max_reference_steps",
+            "raise imaging.step_s, shorten the span or raise the limit");
 }
 
 ReferenceGenerator::ReferenceGenerator(const EarthModel& earth, const Orbit& orbit,
@@ -228,15 +259,25 @@ std::optional<GeometryFailure> CheckSample(const ReferenceSample& s, const Refer
 
 ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen, const ReferenceOptions& o) {
   o.Validate();
-  ReferenceTrajectory traj;
-  const Route& route = gen.route();
-  const int n_sub = std::max(1, static_cast<int>(std::ceil(o.sample_interval / o.step - 1e-9)));
-  const double h = o.sample_interval / n_sub;
-  const bool until_end = std::isnan(o.duration);
   // Without a duration the route's end stops the synthesis; visibility is lost within one orbit
   // anyway, so one period bounds the loop for any input.
-  const double span = until_end ? gen.orbit().period() : o.duration;
-  const auto n_samples = static_cast<long>(std::floor(span / o.sample_interval + 1e-9)) + 1;
+  const double period = gen.orbit().period();
+  // Before any allocation or integer conversion: the counts below fit their types once checked.
+  o.CheckSize(period);
+  const ReferenceOptions::Size size = o.EstimateSize(period);
+  ReferenceTrajectory traj;
+  const Route& route = gen.route();
+  // Steps per whole interval; at most the checked step count whenever a whole interval exists
+  // (the clamp only keeps the conversion defined when none does).
+  const auto n_sub = static_cast<long>(
+      std::clamp(std::ceil(o.sample_interval / o.step - 1e-9), 1.0, WorkLimits::kCapRange.hi));
+  const double h = o.sample_interval / static_cast<double>(n_sub);
+  const bool until_end = std::isnan(o.duration);
+  const double span = size.span;
+  // The regular grid t_start + i sample_interval, then the span's end when the grid does not
+  // land on it (EstimateSize's rule), so that every consumer sees the whole span.
+  const auto n_grid = static_cast<long>(std::floor(span / o.sample_interval + 1e-9)) + 1;
+  const auto n_samples = static_cast<long>(size.samples);
 
   auto rates = [&](double t, double p) { return gen.Rates(t, p); };
   auto fail_rate = [&](double t, double p) {
@@ -251,11 +292,14 @@ ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen, const Ref
     return f;
   };
 
-  traj.samples.reserve(static_cast<std::size_t>(std::min<long>(n_samples, 1L << 22)));
-  traj.nodes.reserve(traj.samples.capacity() * n_sub);
+  // Capacity for the usual spans; a longer one (up to the caps) grows as it goes.
+  constexpr double kReserveMax = 1 << 20;
+  traj.samples.reserve(static_cast<std::size_t>(std::min(size.samples, kReserveMax)));
+  traj.nodes.reserve(static_cast<std::size_t>(std::min(size.samples + size.steps, kReserveMax)));
   double t = o.t_start, p = route.p_begin(), length = 0.0;
   for (long i = 0; i < n_samples; ++i) {
-    t = o.t_start + i * o.sample_interval;  // no accumulated rounding in the sample times
+    // No accumulated rounding in the sample times.
+    t = i < n_grid ? o.t_start + static_cast<double>(i) * o.sample_interval : o.t_start + span;
     if (p > route.p_end()) {
       if (!until_end)
         traj.failure = GeometryFailure{
@@ -278,28 +322,36 @@ ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen, const Ref
     traj.nodes.push_back({s.t, s.p, s.p_dot, s.p_ddot});
     traj.route_length = length;
     if (i + 1 == n_samples) break;
-    // RK4 on (p, arc length) over one sample interval in n_sub steps.
+    // RK4 on (p, arc length) to the next sample in m steps of hm: n_sub of h on the grid, the
+    // rest of the span to the end sample at the step closest to imaging.step_s.
+    long m = n_sub;
+    double hm = h;
+    if (i + 1 == n_grid) {
+      const double gap = o.t_start + span - t;
+      m = static_cast<long>(std::max(1.0, std::ceil(gap / o.step - 1e-9)));
+      hm = gap / static_cast<double>(m);
+    }
     bool ok = true;
-    for (int j = 0; j < n_sub && ok; ++j) {
-      const double tj = t + j * h;
+    for (long j = 0; j < m && ok; ++j) {
+      const double tj = t + static_cast<double>(j) * hm;
       // The first stage at a sample is the sample's own p' (same t, same p).
       const ReferenceGenerator::PRates k1 =
           j == 0 ? ReferenceGenerator::PRates{s.p_dot, s.tangent_I.norm() * s.p_dot} : rates(tj, p);
-      const ReferenceGenerator::PRates k2 = rates(tj + h / 2, p + h / 2 * k1.p_dot);
-      const ReferenceGenerator::PRates k3 = rates(tj + h / 2, p + h / 2 * k2.p_dot);
-      const ReferenceGenerator::PRates k4 = rates(tj + h, p + h * k3.p_dot);
-      const double dp = h / 6 * (k1.p_dot + 2 * k2.p_dot + 2 * k3.p_dot + k4.p_dot);
+      const ReferenceGenerator::PRates k2 = rates(tj + hm / 2, p + hm / 2 * k1.p_dot);
+      const ReferenceGenerator::PRates k3 = rates(tj + hm / 2, p + hm / 2 * k2.p_dot);
+      const ReferenceGenerator::PRates k4 = rates(tj + hm, p + hm * k3.p_dot);
+      const double dp = hm / 6 * (k1.p_dot + 2 * k2.p_dot + 2 * k3.p_dot + k4.p_dot);
       if (!std::isfinite(dp)) {
         traj.failure = fail_rate(tj, p);
         ok = false;
         break;
       }
       p += dp;
-      length += h / 6 * (k1.speed + 2 * k2.speed + 2 * k3.speed + k4.speed);
-      if (j + 1 < n_sub && p <= route.p_end()) {
+      length += hm / 6 * (k1.speed + 2 * k2.speed + 2 * k3.speed + k4.speed);
+      if (j + 1 < m && p <= route.p_end()) {
         // Interior node for dense output: p' and p'' from the exact evaluation.
-        const ReferenceSample n = gen.Evaluate(tj + h, p);
-        traj.nodes.push_back({tj + h, p, n.p_dot, n.p_ddot});
+        const ReferenceSample n = gen.Evaluate(tj + hm, p);
+        traj.nodes.push_back({tj + hm, p, n.p_dot, n.p_ddot});
       }
     }
     if (!ok) break;
@@ -336,6 +388,7 @@ ReferenceOptions MakeReferenceOptions(const MissionModel& m) {
   o.step = m.imaging.step;
   o.max_off_nadir = m.limits.max_off_nadir;
   o.min_sin_zeta = m.limits.min_sin_zeta;
+  o.work = m.limits.work;
   return o;
 }
 

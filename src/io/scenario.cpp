@@ -16,6 +16,7 @@
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/json_reader.hpp"
 #include "acsroute/math/angles.hpp"
+#include "acsroute/math/work_limits.hpp"
 #include "acsroute/models/controller.hpp"
 #include "acsroute/simulation/simulation.hpp"
 
@@ -44,7 +45,7 @@ EarthModel ParseEarth(const std::optional<Section>& s) {
   const std::string model =
       s->Choice("model", {"krasovsky1940", "wgs84", "custom"}, std::string("krasovsky1940"));
   if (model == "custom") {
-    earth.ellipsoid.a = s->Number("semi_major_axis_m", Range::Above(0));
+    earth.ellipsoid.a = s->Number("semi_major_axis_m", Ellipsoid::kSemiMajorAxisRange);
     const std::string which = s->ExactlyOne("inverse_flattening", "flattening");
     earth.ellipsoid.flattening = which == "flattening"
                                      ? s->Number("flattening", Range::ClosedOpen(0, 1))
@@ -114,10 +115,19 @@ Orbit ParseOrbit(const Section& s, const EarthModel& earth) {
   return Orbit::Keplerian(earth.mu, el);
 }
 
-// A 3x3 matrix (rows) symmetric to a relative 1e-9 of its largest entry, returned exactly
-// symmetrised.
+// A 3x3 inertia matrix (rows) with entries in Spacecraft::kInertiaEntryRange, symmetric to a
+// relative 1e-9 of its largest entry, returned exactly symmetrised.
 Eigen::Matrix3d ReadSymmetric3(const Section& s, const std::string& key) {
   const Eigen::Matrix3d M = ReadMatrix3(s.Get(key), s.file(), s.PathOf(key));
+  // Entries in range before any arithmetic on them: 1e308 would overflow the eigenvalues.
+  const Range& entry = Spacecraft::kInertiaEntryRange;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (!entry.Contains(M(i, j)))
+        throw InputError(
+            s.file(), JsonPathIndex(JsonPathIndex(s.PathOf(key), i), j),
+            entry.Describe() + " kg m^2 (ten times the ISS's largest principal moment)",
+            Num(M(i, j)));
   const double scale = M.cwiseAbs().maxCoeff();
   for (int i = 0; i < 3; ++i) {
     for (int j = i + 1; j < 3; ++j) {
@@ -327,11 +337,51 @@ Imaging ParseImaging(const std::optional<Section>& s) {
 Limits ParseLimits(const std::optional<Section>& s) {
   Limits lim;
   if (!s) return lim;
-  s->AllowOnly({"max_off_nadir_deg", "min_sin_zeta"});
+  s->AllowOnly({"max_off_nadir_deg", "min_sin_zeta", "max_reference_samples", "max_reference_steps",
+                "max_simulation_steps"});
   lim.max_off_nadir = s->Degrees("max_off_nadir_deg", ReferenceOptions::kMaxOffNadirDegRange, 45.0);
   lim.min_sin_zeta =
       s->Number("min_sin_zeta", ReferenceOptions::kMinSinZetaRange, std::sqrt(3.0) / 2.0);
+  WorkLimits& w = lim.work;
+  w.max_reference_samples =
+      s->Number("max_reference_samples", WorkLimits::kCapRange, w.max_reference_samples);
+  w.max_reference_steps =
+      s->Number("max_reference_steps", WorkLimits::kCapRange, w.max_reference_steps);
+  w.max_simulation_steps =
+      s->Number("max_simulation_steps", WorkLimits::kCapRange, w.max_simulation_steps);
   return lim;
+}
+
+// The work the scenario asks for, against its caps, before anything is computed: the reference
+// over the imaging span and the closed-loop simulation over it (docs/limits.md). Reported at
+// the key that most likely asks for too much: the sampling or step when it is finer than its
+// default, else the span.
+void CheckScenarioWork(const Scenario& sc, const std::optional<Section>& imaging,
+                       const std::optional<Section>& simulation, const std::string& file) {
+  const ReferenceOptions ro = sc.reference_options();
+  const double period = sc.mission.orbit.period();
+  const Imaging defaults;
+  auto at = [&](const std::optional<Section>& s, std::string_view finer_key, bool finer,
+                const std::string& message) {
+    const std::string_view key = finer ? finer_key : std::string_view("duration_s");
+    if (s && s->Has(key)) return s->Detail(key, message);
+    if (imaging && imaging->Has("duration_s")) return imaging->Detail("duration_s", message);
+    return InputError::Detail(file, s ? s->path() : "imaging", message);
+  };
+  const ReferenceOptions::Size size = ro.EstimateSize(period);
+  try {
+    ro.CheckSize(period);
+  } catch (const WorkLimitError& e) {
+    if (size.samples > ro.work.max_reference_samples)
+      throw at(imaging, "sample_interval_s", ro.sample_interval < defaults.sample_interval,
+               e.what());
+    throw at(imaging, "step_s", ro.step < defaults.step, e.what());
+  }
+  try {
+    sc.simulation.CheckSteps(size.span, sc.mission.control);
+  } catch (const WorkLimitError& e) {
+    throw at(simulation, "step_s", sc.simulation.step < SimulationOptions{}.step, e.what());
+  }
 }
 
 DisturbanceModel ParseDisturbances(const std::optional<Section>& s, const Eigen::Matrix3d& J_B) {
@@ -552,6 +602,8 @@ Scenario ParseScenario(const json& doc, const std::string& file,
   sc.tuning = ParseTuning(top.OptionalChild("tuning"));
   sc.simulation =
       ParseSimulation(top.OptionalChild("simulation"), wheel_limits, &sc.mission.spacecraft.wheels);
+  sc.simulation.work = sc.mission.limits.work;
+  CheckScenarioWork(sc, top.OptionalChild("imaging"), top.OptionalChild("simulation"), file);
   return sc;
 }
 

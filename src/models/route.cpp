@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -44,6 +45,8 @@ PaperRoute::PaperRoute(const Ellipsoid& ell, double alpha, double k, double l, d
                     "p_end = {:.6g}",
                     p_max, p_begin, p_end));
 }
+
+double PaperRoute::FeatureScale() const { return 1.0 / std::max(k_, std::abs(l_)); }
 
 RouteJet PaperRoute::Evaluate(double p) const {
   using J = Jet<3>;

@@ -8,11 +8,11 @@
 ///   (the normalisation grad F = 2 G x cancels). Along solutions |x'| and F are constant.
 /// - Taylor-mode integration: about a node, the coefficients x_k of x(s) follow recursively from
 ///   the equation (coefficient k of the right-hand side needs x_0..x_{k+1} only), order
-///   kOrder = 12, nodes every <= kMaxNodeStep = 40 km. Truncation error per node step h:
-///   ~ |x| (h / R)^13 with a convergence radius R of the order of the Earth radius (the series is
-///   entire on a sphere), i.e. ~ 6.4e6 m * (0.0063)^13 ~ 1e-22 m: the solution is exact to
-///   rounding. The state is accumulated in double-double (see Shoot), so rounding does not
-///   accumulate over the steps either: end points to ~1e-8 m after 20000 km.
+///   kOrder = 12, nodes every <= kMaxNodeStep = 40 km (on larger bodies 6.25e-3 a). Truncation
+///   error per node step h: ~ |x| (h / R)^13 with a convergence radius R of the order of the Earth
+///   radius (the series is entire on a sphere), i.e. ~ 6.4e6 m * (0.0063)^13 ~ 1e-22 m: the
+///   solution is exact to rounding. The state is accumulated in double-double (see Shoot), so
+///   rounding does not accumulate over the steps either: end points to ~1e-8 m after 20000 km.
 /// - Shooting: unknowns are the initial direction angle alpha in the tangent plane at `from`
 ///   (measured from the projection of the chord to `to`, so the great circle of a sphere is
 ///   alpha = 0) and the length L; Newton on the 3-vector miss distance at the end (least squares
@@ -44,7 +44,11 @@ namespace acsroute {
 namespace {
 
 constexpr int kOrder = 12;             // Taylor order of the stored series
-constexpr double kMaxNodeStep = 40e3;  // [m] node spacing bound
+constexpr double kMaxNodeStep = 40e3;  // [m] node spacing bound on Earth-sized bodies
+// [rad] the same bound as an angle at the centre, for larger bodies: the truncation error
+// (h / R)^13 depends on h / R only, so the step grows with the body and the node count stays
+// below 1.02 pi / 6.25e-3 + 1 = 514 for any size (40 km is 6.25e-3 rad of a 6400 km body).
+constexpr double kMaxNodeAngle = 6.25e-3;
 constexpr double kShootTol = 1e-7;     // [m] target miss distance of the shooting
 constexpr double kShootAccept = 1e-6;  // [m] largest miss accepted if rounding stalls Newton
 constexpr double kMinChord = 1e-3;     // [m] endpoints closer than this coincide
@@ -184,8 +188,12 @@ GeodesicRoute::GeodesicRoute(const Ellipsoid& ell, LatLon from, LatLon to)
   // Spherical start: central angle times the mean radius of the endpoints.
   double alpha = 0.0;
   double L = std::atan2(x0.cross(x1).norm(), x0.dot(x1)) * 0.5 * (x0.norm() + x1.norm());
+  if (!std::isfinite(L))
+    throw std::invalid_argument(
+        fmt::format("geodesic route: length not finite on an ellipsoid with a = {} m", ell.a));
   // Fixed step count during the iteration (so the shooting map is one smooth function).
-  const int n = std::max(1, static_cast<int>(std::ceil(1.02 * L / kMaxNodeStep)));
+  const double node_step = std::max(kMaxNodeStep, kMaxNodeAngle * a);
+  const int n = std::max(1, static_cast<int>(std::ceil(1.02 * L / node_step)));
 
   double miss = 0.0, prev_miss = INFINITY;
   double best_alpha = alpha, best_L = L, best_miss = INFINITY;

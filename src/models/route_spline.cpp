@@ -212,6 +212,12 @@ RouteJet SplineRoute::Evaluate(double p) const {
 
 double SplineRoute::p_end() const { return knots_.back(); }
 
+double SplineRoute::FeatureScale() const {
+  double h = knots_.back();
+  for (std::size_t i = 0; i + 1 < knots_.size(); ++i) h = std::min(h, knots_[i + 1] - knots_[i]);
+  return h;
+}
+
 std::string SplineRoute::Describe() const {
   const LatLon &a = waypoints_.front(), &b = waypoints_.back();
   return fmt::format(

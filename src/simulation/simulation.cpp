@@ -41,6 +41,33 @@ void SimulationOptions::Validate() const {
   if (!initial_attitude_error.allFinite() || !initial_rate_error.allFinite() ||
       !extra_torque_B.allFinite())
     throw std::invalid_argument("simulation initial errors must be finite");
+  work.Validate();
+}
+
+namespace {
+/// The tick of the loop in Simulate: a control period, or the output interval for a continuous
+/// law (rate 0).
+double Tick(const SimulationOptions& o, const ControllerOptions& c) {
+  return c.rate == 0.0 ? o.output_interval : 1.0 / c.rate;
+}
+}  // namespace
+
+double SimulationOptions::EstimateSteps(double span, const ControllerOptions& controller) const {
+  const double tick = Tick(*this, controller);
+  const double ticks = std::floor(span / tick + 1e-9);
+  if (integrator == Integrator::kDormandPrince) return ticks;
+  return ticks * std::max(1.0, std::ceil(tick / step - 1e-9));
+}
+
+void SimulationOptions::CheckSteps(double span, const ControllerOptions& controller) const {
+  CheckWork("the simulation", EstimateSteps(span, controller), "integrator steps",
+            fmt::format(
+                "span {:.6g} s / simulation.step_s {:.6g}{}", span, step,
+                integrator == Integrator::kDormandPrince
+                    ? fmt::format(", at least one step per {:.6g} s tick", Tick(*this, controller))
+                    : ""),
+            work.max_simulation_steps, "limits.max_simulation_steps",
+            "raise simulation.step_s, shorten the span or raise the limit");
 }
 
 Eigen::Vector3d EulerAngles231(const Eigen::Matrix3d& A) {
@@ -122,10 +149,17 @@ SimulationSummary Simulate(const SimulationModel& model, const ControllerOptions
   const double t0 = ref.samples.front().t, t_end = ref.samples.back().t;
   // Ticks: control updates (discrete) or output instants (continuous law).
   const bool continuous = controller.rate == 0.0;
-  const double tick = continuous ? options.output_interval : 1.0 / controller.rate;
-  const int n_sub = std::max(1, static_cast<int>(std::ceil(tick / options.step - 1e-9)));
-  const double h = tick / n_sub;
-  const int out_every = std::max(1, static_cast<int>(std::lround(options.output_interval / tick)));
+  const double tick = Tick(options, controller);
+  // Before any step, and before the counts below are converted to integers: they are then at
+  // most the checked step count.
+  options.CheckSteps(t_end - t0, controller);
+  // Clamped so that the conversions stay defined when no whole tick fits in the span (no step
+  // is taken then, and the check above counted none).
+  const double cap = WorkLimits::kCapRange.hi;
+  const auto n_sub = static_cast<long>(std::clamp(std::ceil(tick / options.step - 1e-9), 1.0, cap));
+  const double h = tick / static_cast<double>(n_sub);
+  const auto out_every =
+      static_cast<long>(std::clamp(std::round(options.output_interval / tick), 1.0, cap));
   const long n_ticks = static_cast<long>(std::floor((t_end - t0) / tick + 1e-9));
 
   // Initial state: the reference at t0 with the requested error (sec. 4: aligned, zero rate).
@@ -278,8 +312,8 @@ SimulationSummary Simulate(const SimulationModel& model, const ControllerOptions
     if (k % out_every == 0 && !emit(t, x)) break;
     if (k == n_ticks) break;
     if (options.integrator == Integrator::kRk4) {
-      for (int j = 0; j < n_sub; ++j) {
-        const double tj = t + j * h;
+      for (long j = 0; j < n_sub; ++j) {
+        const double tj = t + static_cast<double>(j) * h;
         if (continuous) {
           auto f = [&](double ts, const PlantVector& vs) {
             const PlantState s = Unpack(vs, nw);

@@ -27,14 +27,22 @@ struct Sweep {
   std::filesystem::path base_dir;  ///< resolves relative route files of the base
   std::vector<SweepAxis> axes;     ///< in the order of the file's "axes" keys (sorted by name)
   bool confirm = true;             ///< run the closed-loop confirmation per cell
-  std::size_t cells() const;       ///< product of the axis sizes
+  /// Cap on the number of cells ("limits.max_cells", docs/limits.md): each cell is a whole
+  /// pipeline run (~1 s), 1e4 cells ~ 3 h on two cores.
+  double max_cells = 1e4;
+  /// Product of the axis sizes, exact up to 2^53 and without overflow beyond (LoadSweep refuses
+  /// more than max_cells, so cells() below always fits).
+  double CellCount() const;
+  std::size_t cells() const;  ///< product of the axis sizes (CellCount() <= max_cells)
 };
 
 /// Reads a sweep file. Keys: "base" (scenario file, relative to the sweep file), "confirm"
 /// (default true), "axes": an object whose members are either shorthand axes with an array of
 /// numbers — "max_displacement_m", "max_image_velocity_error_m_s", "safety_factor",
 /// "altitude_m", "max_torque_Nm", "control_rate_Hz" — or generic axes: an object mapping a
-/// label to a merge patch. Throws InputError (file, JSON path, expected, found).
+/// label to a merge patch; "limits": {"max_cells": N} (default 1e4, WorkLimits::kCapRange).
+/// Throws InputError (file, JSON path, expected, found), and InputError at "axes" with the count
+/// if the grid has more than max_cells cells.
 Sweep LoadSweep(const std::filesystem::path& path);
 
 /// One row of the table. Numbers are NaN where not applicable (error rows, no confirmation).

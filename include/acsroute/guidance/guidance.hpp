@@ -18,6 +18,7 @@
 
 #include "acsroute/math/angles.hpp"
 #include "acsroute/math/range.hpp"
+#include "acsroute/math/work_limits.hpp"
 #include "acsroute/models/earth.hpp"
 #include "acsroute/models/mission.hpp"
 #include "acsroute/models/orbit.hpp"
@@ -88,9 +89,24 @@ struct ReferenceOptions {
   /// [-] the paper's example bound (sec. 3.5); "limits.min_sin_zeta"
   double min_sin_zeta = std::sqrt(3.0) / 2.0;
   static constexpr Range kMinSinZetaRange = Range::OpenClosed(0, 1);
+  /// Caps on the synthesis' samples and steps ("limits.max_reference_*", docs/limits.md).
+  WorkLimits work;
   /// Throws std::invalid_argument naming the scenario key if an option is out of range
   /// ("imaging.step_s = 0.5: expected a number > 0 and <= sample_interval_s = 0.1").
   void Validate() const;
+  /// The synthesis' size before it starts: samples on the grid t_start + i sample_interval
+  /// within the span plus the span's end, and RK4 steps of the p-equation over the span. The
+  /// span is `duration`, or one orbit period `until_route_end_span` [s] when it is NaN (the
+  /// route or the visibility ends before that). Doubles: any input gives a finite estimate or
+  /// +inf, never an overflowing integer.
+  struct Size {
+    double span, samples, steps;
+  };
+  Size EstimateSize(double until_route_end_span) const;
+  /// Throws WorkLimitError with the estimate unless EstimateSize(...) is within `work`
+  /// ("the reference would take 3e+11 samples (span 300 s / sample interval 1e-09 s); the limit
+  /// is 1e+06 (limits.max_reference_samples): raise imaging.sample_interval_s ...").
+  void CheckSize(double until_route_end_span) const;
 };
 
 /// Evaluates the exact reference at any (t, p). Holds references to the models: they must
@@ -143,8 +159,11 @@ class ReferenceTrajectory {
 };
 
 /// Integrates the p-equation from p0 = route.p_begin() at options.t_start with RK4 and samples
-/// the reference every sample_interval, checking visibility, (N tau, e2), sin(zeta) and the
-/// off-nadir angle at every sample; on the first violation it stops and records the failure.
+/// the reference every sample_interval, and at the span's end t_start + duration when the grid
+/// does not land on it (the span is always covered), checking visibility, (N tau, e2),
+/// sin(zeta) and the off-nadir angle at every sample; on the first violation it stops and
+/// records the failure. Throws std::invalid_argument on invalid options and WorkLimitError,
+/// before any allocation, if the synthesis would exceed options.work (ReferenceOptions::Size).
 ReferenceTrajectory SynthesizeReference(const ReferenceGenerator& gen,
                                         const ReferenceOptions& options);
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "acsroute/math/jet.hpp"
+#include "acsroute/math/range.hpp"
 
 namespace acsroute {
 
@@ -17,6 +18,11 @@ struct Ellipsoid {
 
   double b() const { return a * (1.0 - flattening); }            ///< [m] semi-minor (polar) axis
   double e2() const { return flattening * (2.0 - flattening); }  ///< first eccentricity squared
+
+  /// [m] admissible a of a custom ellipsoid ("earth.semi_major_axis_m"): a 100 km body up to
+  /// 1e8 m, beyond Jupiter's 7.1e7 m, i.e. every planet and major moon. Outside it the model is
+  /// no planet this tool can image, and a^2, the orbit and route lengths stay far from overflow.
+  static constexpr Range kSemiMajorAxisRange = Range::Closed(1e5, 1e8);
 
   static Ellipsoid Krasovsky1940() { return {6378245.0, 1.0 / 298.3}; }
   static Ellipsoid Wgs84() { return {6378137.0, 1.0 / 298.257223563}; }

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "acsroute/math/angles.hpp"
+#include "acsroute/math/work_limits.hpp"
 #include "acsroute/models/controller.hpp"
 #include "acsroute/models/disturbances.hpp"
 #include "acsroute/models/earth.hpp"
@@ -19,10 +20,14 @@
 
 namespace acsroute {
 
-/// Geometry limits of the imaging (section "limits").
+/// Geometry limits of the imaging and the caps on a run's work (section "limits").
 struct Limits {
   double max_off_nadir = 45.0 * kPi / 180.0;   ///< [rad] "max_off_nadir_deg"
   double min_sin_zeta = std::sqrt(3.0) / 2.0;  ///< [-] "min_sin_zeta"
+  /// Caps on the work of the analyses run on the mission ("max_reference_samples",
+  /// "max_reference_steps", "max_simulation_steps"; docs/limits.md). Not physics: they bound
+  /// what one command may spend, and the defaults are the documented caps.
+  WorkLimits work;
 };
 
 /// Image-quality requirements (section "targets"), converted once to SI.

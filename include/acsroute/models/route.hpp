@@ -34,6 +34,11 @@ class Route {
   virtual double p_end() const = 0;
   /// One-line description ("paper family (13): alpha=0.05, k=100, l=1000").
   virtual std::string Describe() const = 0;
+  /// The shortest parameter interval over which the route's shape (direction, curvature) can
+  /// change by order one, from the route's definition: what a sampling along the route must
+  /// resolve (the feasibility screen puts ten evaluations into it). Default: the whole
+  /// parameter interval, for routes that know no finer scale.
+  virtual double FeatureScale() const { return p_end() - p_begin(); }
 
   /// Tangent dp_EoT_E/dp [m per unit p] at p.
   Eigen::Vector3d Tangent(double p) const { return Evaluate(p).c[1]; }
@@ -56,6 +61,8 @@ class PaperRoute final : public Route {
   double p_begin() const override { return p_begin_; }
   double p_end() const override { return p_end_; }
   std::string Describe() const override;
+  /// 1 / max(k, |l|): one radian of the phase of sin(k p) or sin(l p) in eq. (13).
+  double FeatureScale() const override;
 
  private:
   Ellipsoid ell_;
@@ -89,6 +96,8 @@ class SplineRoute final : public Route {
   double p_begin() const override { return 0.0; }
   double p_end() const override;
   std::string Describe() const override;
+  /// The shortest interval between consecutive knots: each interval is its own quintic.
+  double FeatureScale() const override;
   const std::vector<LatLon>& waypoints() const { return waypoints_; }
 
  private:
@@ -122,6 +131,8 @@ class GeodesicRoute final : public Route {
   double p_begin() const override { return 0.0; }
   double p_end() const override { return length_; }
   std::string Describe() const override;
+  /// The polar radius b [m]: a geodesic turns only with the ellipsoid's own curvature.
+  double FeatureScale() const override { return ell_.b(); }
 
  private:
   Ellipsoid ell_;

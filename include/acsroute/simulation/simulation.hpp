@@ -12,6 +12,7 @@
 
 #include "acsroute/guidance/guidance.hpp"
 #include "acsroute/math/range.hpp"
+#include "acsroute/math/work_limits.hpp"
 #include "acsroute/models/controller.hpp"
 #include "acsroute/models/disturbances.hpp"
 #include "acsroute/models/spacecraft.hpp"
@@ -42,9 +43,21 @@ struct SimulationOptions {
   /// [N m] an extra external torque, constant in B, unknown to the controller (what-if studies,
   /// and the steady-error test of M/(2 k_a)).
   Eigen::Vector3d extra_torque_B = Eigen::Vector3d::Zero();
+  /// Caps on the run's work; Simulate checks work.max_simulation_steps ("limits.*",
+  /// docs/limits.md).
+  WorkLimits work;
   /// Throws std::invalid_argument naming the scenario key unless every number is in its range
   /// ("simulation.step_s = 0: expected a number in [1e-06, 10]") and the vectors are finite.
   void Validate() const;
+  /// Integrator steps of a simulation over `span` [s] with `controller`'s update rate, before it
+  /// starts: ticks (control updates, or output instants for a continuous law) times RK4 steps
+  /// per tick; for Dormand-Prince, whose steps adapt, the one step per tick it takes at least.
+  /// A double: finite or +inf for any input.
+  double EstimateSteps(double span, const ControllerOptions& controller) const;
+  /// Throws WorkLimitError with the estimate unless EstimateSteps(span, controller) <=
+  /// work.max_simulation_steps ("the simulation would take 3e+11 integrator steps (span 300 s /
+  /// simulation.step_s 1e-09 s); the limit is 1e+07 (limits.max_simulation_steps): ...").
+  void CheckSteps(double span, const ControllerOptions& controller) const;
 };
 
 /// One output row.
@@ -127,7 +140,9 @@ ImageQuality EvaluateImageQuality(const EarthModel& earth, const Camera& camera,
                                   const Eigen::Vector3d& p_EoT_desired_E);
 
 /// Runs the simulation over the reference's span. `on_row` (optional) receives every output row
-/// as it is produced (for streaming CSV; memory stays constant).
+/// as it is produced (for streaming CSV; memory stays constant). Throws std::invalid_argument on
+/// invalid options and WorkLimitError before the first step if the run would exceed
+/// options.work.max_simulation_steps (SimulationOptions::CheckSteps).
 SimulationSummary Simulate(const SimulationModel& model, const ControllerOptions& controller,
                            const SimulationOptions& options,
                            const std::function<void(const SimulationRow&)>& on_row = {});
