@@ -193,6 +193,10 @@ GeodesicRoute::GeodesicRoute(const Ellipsoid& ell, LatLon from, LatLon to)
         fmt::format("geodesic route: length not finite on an ellipsoid with a = {} m", ell.a));
   // Fixed step count during the iteration (so the shooting map is one smooth function).
   const double node_step = std::max(kMaxNodeStep, kMaxNodeAngle * a);
+  // The miss tolerances are Earth-sized too: on a larger body rounding of the coordinates alone
+  // (1 ulp of a) exceeds 1e-7 m, so they grow with the body like the node step.
+  const double scale = node_step / kMaxNodeStep;
+  const double shoot_tol = kShootTol * scale, shoot_accept = kShootAccept * scale;
   const int n = std::max(1, static_cast<int>(std::ceil(1.02 * L / node_step)));
 
   double miss = 0.0, prev_miss = INFINITY;
@@ -206,9 +210,9 @@ GeodesicRoute::GeodesicRoute(const Ellipsoid& ell, LatLon from, LatLon to)
       best_alpha = alpha;
       best_L = L;
     }
-    if (miss < kShootTol) break;
+    if (miss < shoot_tol) break;
     // Rounding floor reached (no halving of the miss any more): keep the best iterate.
-    if (miss < kShootAccept && miss > 0.5 * prev_miss) break;
+    if (miss < shoot_accept && miss > 0.5 * prev_miss) break;
     prev_miss = miss;
     // Forward differences: second-order terms ~ L dalpha^2 and dL^2 / R, i.e. relative Jacobian
     // errors ~ 1e-6, which costs nothing in Newton's convergence from a guess within O(f).
@@ -223,7 +227,7 @@ GeodesicRoute::GeodesicRoute(const Ellipsoid& ell, LatLon from, LatLon to)
     alpha += scale * step(0);
     L += scale * step(1);
   }
-  if (!(best_miss < kShootAccept))
+  if (!(best_miss < shoot_accept))
     throw std::runtime_error(
         fmt::format("geodesic route: shooting did not converge (miss {:.3g} m)", best_miss));
   alpha = best_alpha;

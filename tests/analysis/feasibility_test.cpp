@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
+#include "acsroute/io/scenario.hpp"
 #include "acsroute/math/angles.hpp"
 #include "range_boundaries.hpp"
 
@@ -253,6 +257,96 @@ TEST(Feasibility, ValidateAcceptsExactlyTheDeclaredRanges) {
   FeasibilityOptions fo;
   fo.sample_interval = 0;
   EXPECT_EQ(test_support::ValidateError(fo), "check.sample_interval_s = 0: expected a number > 0");
+}
+
+const Check& Named(const FeasibilityResult& r, const std::string& name) {
+  for (const Check& c : r.checks)
+    if (c.name == name) return c;
+  throw std::out_of_range(name);
+}
+
+TEST(Feasibility, NoSampleIntervalMissesTheL3000TorquePeak) {
+  // `check --sample-interval 60` used to say feasible (6 samples, the 232.5 s peak between
+  // them), and an interval above the span evaluated t = 0 only. Now the screen evaluates at most
+  // a tenth of a route feature apart (4.8 s here), the golden-section search refines the peak on
+  // the exact reference, and the span's end is a sample. The peak then differs from the 1 s
+  // answer only through the momentum, integrated by the trapezoid rule on the screen's grid:
+  // error ~ T h^2 / 12 max|M_ext''| ~ 300 * 23 / 12 * 1e-12 ~ 6e-10 N m s, times |w| ~ 0.07 rad/s
+  // in the torque w x h: ~4e-11 N m, 2e-8 of the 2.1e-3 N m peak; 1e-6 leaves room.
+  const Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l3000.json");
+  const ReferenceGenerator gen = sc.reference_generator();
+  auto screen = [&](double interval) {
+    FeasibilityOptions fo;
+    fo.sample_interval = interval;
+    fo.step = std::min(fo.step, interval);
+    return CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft,
+                            sc.mission.disturbances, fo);
+  };
+  const FeasibilityResult fine = screen(1);
+  ASSERT_FALSE(fine.feasible);
+  const double peak = fine.max_wheel_torque[0];
+  EXPECT_GT(peak, 2e-3);  // twice the wheels' 1e-3 N m
+  for (double interval : {7.0, 60.0, 150.0, 299.0, 300.0, 301.0, 1000.0, 1e6, 1e300}) {
+    const FeasibilityResult r = screen(interval);
+    EXPECT_FALSE(r.feasible) << interval;
+    EXPECT_FALSE(Named(r, "torque_x").passed) << interval;
+    EXPECT_NEAR(r.max_wheel_torque[0], peak, 1e-6 * peak) << interval;
+    EXPECT_NEAR(Named(r, "torque_x").worst_t, Named(fine, "torque_x").worst_t, 1e-3) << interval;
+    EXPECT_EQ(r.series.t.back(), 300.0) << interval;  // the span's end is evaluated
+    EXPECT_TRUE(Named(r, "span").passed) << interval;
+  }
+}
+
+TEST(Feasibility, SpanWorstPointIsWhereTheCoveredSpanEnds) {
+  // Used to be p = 0, outside the route: null coordinates with GCC, (-89.9992, 16.61) with clang.
+  const Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  const ReferenceGenerator gen = sc.reference_generator();
+  const ReferenceTrajectory ref = SynthesizeReference(gen, sc.reference_options());
+  const FeasibilityResult r = CheckFeasibility(gen, ref, sc.reference_options(),
+                                               sc.mission.spacecraft, sc.mission.disturbances, {});
+  const Check& span = Named(r, "span");
+  EXPECT_TRUE(span.passed);
+  EXPECT_EQ(span.worst_t, ref.samples.back().t);
+  EXPECT_EQ(span.worst_p, ref.samples.back().p);
+  EXPECT_EQ(span.worst_p_EoT_E, ref.samples.back().p_EoT_E);
+  // The route ran out (it ends at 58 deg N, reached before 300 s): the worst point is the
+  // route's end p_end, not the failure's p past it.
+  Scenario short_sc = sc;
+  short_sc.mission.route =
+      std::make_shared<PaperRoute>(sc.mission.earth.ellipsoid, 0.05, 100, 1000,
+                                   PaperRoute::ParameterAtLatitude(100, 60 * kRadPerDeg),
+                                   PaperRoute::ParameterAtLatitude(100, 58 * kRadPerDeg));
+  const ReferenceGenerator short_gen = short_sc.reference_generator();
+  const ReferenceOptions o = short_sc.reference_options();
+  const ReferenceTrajectory cut = SynthesizeReference(short_gen, o);
+  ASSERT_TRUE(cut.failure);
+  ASSERT_EQ(cut.failure->kind, GeometryFailureKind::kRouteEnded);
+  EXPECT_GT(cut.failure->p, short_gen.route().p_end());
+  const FeasibilityResult rc = CheckFeasibility(short_gen, cut, o, short_sc.mission.spacecraft,
+                                                short_sc.mission.disturbances, {});
+  const Check& s2 = Named(rc, "span");
+  EXPECT_FALSE(s2.passed);
+  EXPECT_EQ(s2.worst_p, short_gen.route().p_end());
+  EXPECT_EQ(s2.worst_t, cut.failure->t);
+  EXPECT_EQ(s2.worst_p_EoT_E, short_gen.route().Evaluate(s2.worst_p).c[0]);
+}
+
+TEST(Feasibility, TheScreensWorkIsCappedWithItsOwnOptionNamed) {
+  const Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  const ReferenceGenerator gen = sc.reference_generator();
+  FeasibilityOptions fo;
+  fo.sample_interval = 1e-5;  // 3e7 samples over 300 s
+  fo.step = 1e-5;
+  try {
+    CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft, sc.mission.disturbances,
+                     fo);
+    FAIL() << "expected a WorkLimitError";
+  } catch (const WorkLimitError& e) {
+    EXPECT_STREQ(e.what(),
+                 "the screen's reference would take 3e+07 samples (span 300 s / "
+                 "check.sample_interval_s 1e-05); the limit is 1e+06 "
+                 "(limits.max_reference_samples): raise --sample-interval or the limit");
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // to the pipeline run on the same variant, independence from the thread count, output keys.
 #include "acsroute/batch/gain_table.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -138,6 +139,36 @@ TEST(GainTable, ShippedExampleSweepLoads) {
   const Sweep sw = LoadSweep(kSrc + "/scenarios/gains-example.json");
   EXPECT_EQ(sw.cells(), 108u);
   EXPECT_TRUE(sw.confirm);
+}
+
+TEST(GainTable, TooManyCellsAreRefusedWithTheCount) {
+  // 16 axes of 16 labels: 16^16 = 1.8e19 cells overflowed std::size_t to "0 cells".
+  nlohmann::json j = SmallSweep();
+  j["axes"] = nlohmann::json::object();
+  for (int a = 0; a < 16; ++a)
+    for (int l = 0; l < 16; ++l)
+      j["axes"][fmt::format("axis{:02}", a)][fmt::format("l{}", l)] = nlohmann::json::object();
+  const auto p = WriteSweep("cells.json", j);
+  try {
+    LoadSweep(p);
+    ADD_FAILURE() << "accepted 16^16 cells";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.json_path(), "axes");
+    EXPECT_NE(std::string(e.what()).find(
+                  "the sweep would take 1.8e+19 cells (16 axes: 16 x 16 x 16 x 16 x 16 x 16 x 16 "
+                  "x 16 x ...); the limit is 1e+04 (limits.max_cells)"),
+              std::string::npos)
+        << e.what();
+  }
+  // The cap is exact and set in the sweep file: 4 cells pass a cap of 4, not of 3.
+  j = SmallSweep();
+  j["limits"] = {{"max_cells", 4}};
+  std::ofstream(p) << j.dump();
+  EXPECT_EQ(LoadSweep(p).cells(), 4u);
+  j["limits"] = {{"max_cells", 3}};
+  std::ofstream(p) << j.dump();
+  EXPECT_THROW(LoadSweep(p), InputError);
+  std::filesystem::remove(p);
 }
 
 }  // namespace

@@ -194,4 +194,32 @@ TEST(Cli, SimulateWithoutGainsIsExitCode2) {
   std::filesystem::remove(f);
 }
 
+TEST(Cli, CheckFindsTheL3000TorquePeakAtAnySampleInterval) {
+  // Used to say FEASIBLE (exit 0) at 60 s and above the span.
+  for (const char* interval : {"60", "1000"}) {
+    const RunResult r =
+        RunCli("check " + kSrc + "/scenarios/paper-l3000.json --sample-interval " + interval);
+    EXPECT_EQ(r.code, 1) << interval << r.out << r.err;
+    EXPECT_NE(r.out.find("torque_x"), std::string::npos);
+  }
+}
+
+TEST(Cli, WorkAboveItsCapIsExitCode2WithTheEstimate) {
+  const std::filesystem::path bad = std::filesystem::temp_directory_path() /
+                                    ("acsroute_work_" + std::to_string(::getpid()) + ".json");
+  {
+    std::ifstream in(kSrc + "/scenarios/paper-l1000.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    j["imaging"]["duration_s"] = 1e20;
+    std::ofstream(bad) << j.dump(2);
+  }
+  const RunResult r = RunCli("simulate " + bad.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("imaging.duration_s: the reference would take 1e+21 samples"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty());
+  std::filesystem::remove(bad);
+}
+
 }  // namespace

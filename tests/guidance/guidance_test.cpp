@@ -355,5 +355,59 @@ TEST(Guidance, LoaderAndValidateRejectTheSameBoundaryValues) {
         [](O& o, double v) { o.min_sin_zeta = v; }}});
 }
 
+TEST(Guidance, TheSpanEndIsAlwaysASample) {
+  // 300 s is no multiple of 7 s: the grid 0, 7, ..., 294 and then the end at 300.
+  PaperSetup ps;
+  ps.options.sample_interval = 7;
+  const ReferenceGenerator gen = ps.gen();
+  const ReferenceTrajectory traj = SynthesizeReference(gen, ps.options);
+  ASSERT_FALSE(traj.failure);
+  ASSERT_EQ(traj.samples.size(), 44u);
+  EXPECT_EQ(traj.samples[42].t, 294.0);
+  EXPECT_EQ(traj.samples.back().t, 300.0);
+  // A sample interval above the span (1e300 used to simulate 0 s of 300): t = 0 and the end,
+  // integrated in steps of 0.1 s, the same steps as the 0.1 s grid; p agrees with that grid's
+  // last sample to rounding (3000 RK4 steps of 1e-16 relative each, far below 1e-12).
+  ps.options.sample_interval = 1e300;
+  const ReferenceTrajectory two = SynthesizeReference(gen, ps.options);
+  ASSERT_EQ(two.samples.size(), 2u);
+  EXPECT_EQ(two.samples.back().t, 300.0);
+  EXPECT_EQ(two.nodes.size(), 3001u);
+  ps.options.sample_interval = 0.1;
+  const ReferenceTrajectory fine = SynthesizeReference(gen, ps.options);
+  ASSERT_EQ(fine.samples.back().t, 300.0);
+  EXPECT_NEAR(two.samples.back().p, fine.samples.back().p, 1e-12 * fine.samples.back().p);
+  EXPECT_NEAR(Summarize(two).route_length, Summarize(fine).route_length, 1e-6);
+}
+
+TEST(Guidance, WorkIsEstimatedAndRefusedBeforeAnyAllocation) {
+  PaperSetup ps;
+  const ReferenceGenerator gen = ps.gen();
+  ps.options.duration = 1e20;  // used to be a float-to-long overflow, then vector::reserve
+  try {
+    SynthesizeReference(gen, ps.options);
+    FAIL() << "expected a WorkLimitError";
+  } catch (const WorkLimitError& e) {
+    EXPECT_STREQ(e.what(),
+                 "the reference would take 1e+21 samples (imaging.duration_s 1e+20 / "
+                 "imaging.sample_interval_s 0.1); the limit is 1e+06 "
+                 "(limits.max_reference_samples): raise imaging.sample_interval_s, shorten the "
+                 "span or raise the limit");
+  }
+  ps.options.duration = 300;
+  ps.options.sample_interval = 1e-300;
+  ps.options.step = 1e-300;
+  EXPECT_THROW(SynthesizeReference(gen, ps.options), WorkLimitError);
+  // The estimate is exact: 300 s at 0.1 s is 3001 samples and 3000 steps.
+  ps.options.sample_interval = ps.options.step = 0.1;
+  const ReferenceOptions::Size z = ps.options.EstimateSize(gen.orbit().period());
+  EXPECT_EQ(z.samples, 3001);
+  EXPECT_EQ(z.steps, 3000);
+  ps.options.work.max_reference_samples = 3000;
+  EXPECT_THROW(SynthesizeReference(gen, ps.options), WorkLimitError);
+  ps.options.work.max_reference_samples = 3001;
+  EXPECT_EQ(SynthesizeReference(gen, ps.options).samples.size(), 3001u);
+}
+
 }  // namespace
 }  // namespace acsroute

@@ -820,5 +820,113 @@ TEST(ScenarioTest, CustomWheelAxesAreNormalisedAndValidated) {
   EXPECT_EQ(ErrorOf(doc).path, "simulation");  // wheel_axes_B required
 }
 
+// ---------------------------------------------------------------------------------------------
+// Resource limits (docs/limits.md): the work a scenario asks for is estimated at load time and
+// refused above its cap, at the key that asks for it, with the estimate; overflowing physical
+// values are refused by plausibility ranges.
+
+TEST(ScenarioTest, HugeDurationIsRefusedWithTheSampleEstimate) {
+  // Used to be undefined behaviour (a float-to-long conversion) and then vector::reserve.
+  json doc = ValidDoc();
+  doc["imaging"] = {{"duration_s", 1e20}};
+  Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "imaging.duration_s");
+  EXPECT_EQ(c.what,
+            "paper.json: imaging.duration_s: the reference would take 1e+21 samples "
+            "(imaging.duration_s 1e+20 / imaging.sample_interval_s 0.1); the limit is 1e+06 "
+            "(limits.max_reference_samples): raise imaging.sample_interval_s, shorten the span or "
+            "raise the limit");
+  doc["imaging"] = {{"duration_s", 1e300}};
+  EXPECT_EQ(ErrorOf(doc).path, "imaging.duration_s");
+}
+
+TEST(ScenarioTest, TinySampleIntervalIsRefusedAtItsKey) {
+  json doc = ValidDoc();
+  doc["imaging"] = {{"duration_s", 300}, {"sample_interval_s", 1e-300}};
+  const Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "imaging.sample_interval_s");
+  EXPECT_EQ(c.what,
+            "paper.json: imaging.sample_interval_s: the reference would take 3e+302 samples "
+            "(imaging.duration_s 300 / imaging.sample_interval_s 1e-300); the limit is 1e+06 "
+            "(limits.max_reference_samples): raise imaging.sample_interval_s, shorten the span or "
+            "raise the limit");
+}
+
+TEST(ScenarioTest, TinyStepsAreRefusedWithTheStepEstimate) {
+  json doc = ValidDoc();
+  doc["imaging"] = {{"duration_s", 300}, {"step_s", 1e-9}};
+  Caught c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "imaging.step_s");
+  EXPECT_EQ(c.what,
+            "paper.json: imaging.step_s: the reference's p-equation would take 3e+11 RK4 steps "
+            "(imaging.duration_s 300 / imaging.step_s 1e-09); the limit is 2e+06 "
+            "(limits.max_reference_steps): raise imaging.step_s, shorten the span or raise the "
+            "limit");
+  // The simulation: 3000 control periods of 0.1 s (10 Hz) in 1e5 RK4 steps each.
+  doc = ValidDoc();
+  doc["imaging"] = {{"duration_s", 300}};
+  doc["simulation"] = {{"step_s", 1e-6}};
+  c = ErrorOf(doc);
+  EXPECT_EQ(c.path, "simulation.step_s");
+  EXPECT_EQ(c.what,
+            "paper.json: simulation.step_s: the simulation would take 3e+08 integrator steps "
+            "(span 300 s / simulation.step_s 1e-06); the limit is 1e+07 "
+            "(limits.max_simulation_steps): raise simulation.step_s, shorten the span or raise "
+            "the limit");
+}
+
+TEST(ScenarioTest, WorkCapsAreExactAndOverridable) {
+  // 300 s at 0.1 s: exactly 3001 samples and 3000 steps; a cap is accepted at the estimate and
+  // refused one below it.
+  json doc = ValidDoc();
+  doc["imaging"] = {{"duration_s", 300}};
+  doc["limits"] = {{"max_reference_samples", 3001}, {"max_reference_steps", 3000}};
+  const Scenario s = Parse(doc);
+  EXPECT_EQ(s.mission.limits.work.max_reference_samples, 3001);
+  EXPECT_EQ(s.reference_options().work.max_reference_steps, 3000);
+  EXPECT_EQ(s.simulation.work.max_simulation_steps, WorkLimits{}.max_simulation_steps);
+  doc["limits"]["max_reference_samples"] = 3000;
+  EXPECT_EQ(ErrorOf(doc).path, "imaging.duration_s");
+  doc["limits"] = {{"max_reference_steps", 2999}};
+  EXPECT_EQ(ErrorOf(doc).path, "imaging.duration_s");
+  // Raised, the tiny step of the test above loads.
+  doc["imaging"] = {{"duration_s", 3}, {"step_s", 1e-6}};
+  doc["limits"] = {{"max_reference_steps", 3e6}};
+  EXPECT_NO_THROW(Parse(doc));
+  doc["limits"] = {{"max_simulation_steps", 0}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: limits.max_simulation_steps: expected a number in [1, 1e+12], found 0");
+}
+
+TEST(ScenarioTest, HugeInertiaIsRefusedAtTheEntry) {
+  // Used to reach the eigen solver and report "principal moments -nan, -nan, -nan".
+  json doc = ValidDoc();
+  doc["satellite"]["inertia_kg_m2"] = {{1e308, 0, 0}, {0, 1e308, 0}, {0, 0, 1e308}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: satellite.inertia_kg_m2[0][0]: expected a number in [-1000000000, "
+            "1000000000] kg m^2 (ten times the ISS's largest principal moment), found 1e+308");
+  doc = ValidDoc();
+  doc["disturbances"] = {{"inertia_error_kg_m2", {{0, 0, 0}, {0, 0, -2e9}, {0, 0, 0}}}};
+  EXPECT_EQ(ErrorOf(doc).path, "disturbances.inertia_error_kg_m2[1][2]");
+  // The top of the range is a valid (huge) spacecraft.
+  doc = ValidDoc();
+  doc["satellite"]["inertia_kg_m2"] = {{1e9, 0, 0}, {0, 1e9, 0}, {0, 0, 1e9}};
+  EXPECT_NO_THROW(Parse(doc));
+}
+
+TEST(ScenarioTest, CustomEarthRadiusHasAPlausibilityRange) {
+  // a = 1e12 m with a geodesic route used to run the loader for > 25 s.
+  json doc = ValidDoc();
+  doc["earth"] = {{"model", "custom"}, {"semi_major_axis_m", 1e12}, {"inverse_flattening", 298.3}};
+  doc["orbit"]["radius_m"] = 1.0007e12;
+  doc["route"] = {{"type", "geodesic"}, {"from_deg", {59.8, 0.3}}, {"to_deg", {52.5, 1.0}}};
+  EXPECT_EQ(ErrorOf(doc).what,
+            "paper.json: earth.semi_major_axis_m: expected a number in [100000, 100000000], "
+            "found 1000000000000");
+  doc["earth"]["semi_major_axis_m"] = 1e8;  // the top of the range loads
+  doc["orbit"]["radius_m"] = 1.0007e8;
+  EXPECT_NO_THROW(Parse(doc));
+}
+
 }  // namespace
 }  // namespace acsroute

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -355,6 +356,26 @@ TEST(GeodesicRoute, RejectsCoincidentAndAntipodalEndpoints) {
   EXPECT_NE(ThrowMessage(sphere, Deg(0.0, 0.0), Deg(0.0, 179.5)).find("nearly antipodal"),
             std::string::npos);
   EXPECT_NO_THROW(GeodesicRoute(sphere, Deg(0.0, 0.0), Deg(0.0, 179.0)));
+}
+
+TEST(GeodesicRoute, WorkIsBoundedOnLargeBodiesAndLengthScalesWithTheBody) {
+  // Geodesics of an ellipsoid scaled by c are the originals scaled by c. The node step grows
+  // with the body (6.25e-3 rad), so a = 1e12 m takes at most 514 nodes per shot where it took
+  // L / 40 km = 2.6e6 (over 25 s); the relative accuracy is the same (error ~ (h / R)^13), so
+  // the lengths agree to the shooting tolerance relative to the Earth's route (1e-7 m in ~1e6 m,
+  // ~1e-13), taken as 1e-11 for rounding of the larger numbers.
+  const Ellipsoid earth = Ellipsoid::Krasovsky1940();
+  const GeodesicRoute r(earth, Deg(59.8, 0.3), Deg(52.5, 1.0));
+  for (double c : {10.0, 1e5}) {
+    const Ellipsoid big{earth.a * c, earth.flattening};
+    const auto t0 = std::chrono::steady_clock::now();
+    const GeodesicRoute rb(big, Deg(59.8, 0.3), Deg(52.5, 1.0));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_NEAR(rb.p_end() / c, r.p_end(), 1e-11 * r.p_end()) << c;
+    // Milliseconds in fact; 5 s leaves room for a loaded machine and fails the old 2.6e6 nodes.
+    EXPECT_LT(seconds, 5.0) << c;
+  }
 }
 
 }  // namespace

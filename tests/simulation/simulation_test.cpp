@@ -313,5 +313,43 @@ TEST(Simulation, LoaderAndValidateRejectTheSameBoundaryValues) {
         [](O& o, double v) { o.output_interval = v; }}});
 }
 
+TEST(Simulation, CoversTheWholeSpanWhateverTheReferenceSampling) {
+  // imaging.sample_interval_s 1e300 used to leave one reference sample and simulate 0 s of 300.
+  Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  sc.mission.imaging.sample_interval = 1e300;
+  const ReferenceGenerator gen = sc.reference_generator();
+  const ReferenceTrajectory ref = SynthesizeReference(gen, sc.reference_options());
+  ASSERT_EQ(ref.samples.size(), 2u);
+  const SimulationModel model{gen, ref, sc.mission.spacecraft, sc.mission.disturbances};
+  const SimulationSummary s = Simulate(model, sc.mission.control, sc.simulation);
+  EXPECT_EQ(s.duration, 300.0);
+  EXPECT_EQ(s.steps, 15000);  // 3000 control periods of 0.1 s in 5 RK4 steps of 0.02 s
+}
+
+TEST(Simulation, StepsAreEstimatedAndRefusedBeforeTheFirstStep) {
+  const Scenario sc = LoadScenario(ACSROUTE_SOURCE_DIR "/scenarios/paper-l1000.json");
+  SimulationOptions o = sc.simulation;
+  EXPECT_EQ(o.EstimateSteps(300, sc.mission.control), 15000);  // what the run above takes
+  o.step = 1e-6;
+  EXPECT_EQ(o.EstimateSteps(300, sc.mission.control), 3e8);
+  const ReferenceGenerator gen = sc.reference_generator();
+  const ReferenceTrajectory ref = SynthesizeReference(gen, sc.reference_options());
+  const SimulationModel model{gen, ref, sc.mission.spacecraft, sc.mission.disturbances};
+  long rows = 0;
+  try {
+    Simulate(model, sc.mission.control, o, [&](const SimulationRow&) { ++rows; });
+    FAIL() << "expected a WorkLimitError";
+  } catch (const WorkLimitError& e) {
+    EXPECT_STREQ(e.what(),
+                 "the simulation would take 3e+08 integrator steps (span 300 s / "
+                 "simulation.step_s 1e-06); the limit is 1e+07 (limits.max_simulation_steps): "
+                 "raise simulation.step_s, shorten the span or raise the limit");
+  }
+  EXPECT_EQ(rows, 0);  // refused before the first row
+  // Dormand-Prince adapts its steps: at least one per control period is counted.
+  o.integrator = Integrator::kDormandPrince;
+  EXPECT_EQ(o.EstimateSteps(300, sc.mission.control), 3000);
+}
+
 }  // namespace
 }  // namespace acsroute
