@@ -36,9 +36,11 @@ struct Check {
 
 /// Options of the screen (documented defaults).
 struct FeasibilityOptions {
-  /// [s] spacing of the evaluation along the reference. The torque peaks are then refined by a
-  /// golden-section search on the exact reference, so a coarse grid loses nothing at the peaks.
-  /// `check --sample-interval`.
+  /// [s] spacing of the evaluation along the reference, at most: where it is coarser than a
+  /// tenth of a route feature (Route::FeatureScale() / max p') or of a radian of orbit, the
+  /// screen adds evaluations on the exact reference, and the span's end is always evaluated.
+  /// The torque peaks are then refined by a golden-section search on the exact reference, so a
+  /// coarse interval loses nothing at the peaks. `check --sample-interval`.
   double sample_interval = 1.0;
   static constexpr Range kSampleIntervalRange = Range::Above(0);
   /// [s] RK4 step of the p-equation: 1 s moves the imaged point by < 3 mm over the paper spans.
@@ -107,7 +109,10 @@ Eigen::Vector3d RouteCurvature_E(const Route& route, double p);
 /// torque and momentum per wheel of sc.wheels (the least-norm distribution of the simulation),
 /// momentum from the spacecraft's initial total momentum, curvature (12) and geometry against
 /// `reference_options`' span and limits. Throws std::invalid_argument on invalid options or
-/// wheels.
+/// wheels, and WorkLimitError if the evaluations would exceed
+/// reference_options.work.max_reference_samples. The "span" check's worst point is where the
+/// covered span ends: the last sample, or the synthesis' failure point (p_end if the route ran
+/// out).
 FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
                                    const ReferenceTrajectory& reference,
                                    const ReferenceOptions& reference_options,
@@ -116,7 +121,8 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
                                    const FeasibilityOptions& options);
 
 /// The screen as a run of its own (`acsroute check`): synthesises the run's reference on the
-/// screen's grid (sample interval and step of `options`) and screens it.
+/// screen's grid (sample interval and step of `options`) and screens it. Throws WorkLimitError,
+/// naming check.sample_interval_s, if that reference would exceed reference_options.work.
 FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
                                    const ReferenceOptions& reference_options,
                                    const Spacecraft& spacecraft,

@@ -118,7 +118,8 @@ class SplineRoute final : public Route {
 /// length p in metres, p in [0, length]. Computed by solving the geodesic boundary-value problem
 /// (shooting on the initial azimuth) with the geodesic equation of the implicit surface; the
 /// position and its first three derivatives follow from the equation itself (Taylor series of
-/// order 12 about nodes <= 40 km apart; position accurate to ~1e-7 m). Throws
+/// order 12 about nodes <= 40 km apart, 6.25e-3 a on bodies larger than the Earth, so at most
+/// 514 nodes on any body; position accurate to ~1e-7 m, relative to the Earth). Throws
 /// std::invalid_argument for non-finite endpoints or |lat| > pi/2, coincident endpoints (chord
 /// < 1 mm, "geodesic route: endpoints coincide"), and nearly antipodal ones, where the shortest
 /// geodesic is not unique or ill-conditioned: `to` closer than 2 pi f + 0.01 rad to the antipode
