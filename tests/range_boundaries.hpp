@@ -56,8 +56,11 @@ void ExpectLoaderAndValidateAgree(const nlohmann::json& base, const std::filesys
       bool loads = true;
       try {
         ParseScenario(doc, "t.json", dir);
-      } catch (const InputError&) {
-        loads = false;
+      } catch (const InputError& e) {
+        // A work cap (docs/limits.md, "... the limit is N (limits.max_...)") refusing a value
+        // the range admits, such as a sample interval of 1e-300 s, is no range verdict: the
+        // value passed the range check and asked for too much work afterwards.
+        loads = std::string(e.what()).find("(limits.max_") != std::string::npos;
       }
       Options opt;
       o.set(opt, v);
