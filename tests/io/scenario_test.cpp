@@ -378,7 +378,8 @@ TEST(ScenarioTest, UnknownKeyWithoutCloseMatchListsValidKeys) {
   doc["limits"] = {{"wobble", 1}};
   EXPECT_EQ(ErrorOf(doc).what,
             "paper.json: limits: unknown key 'wobble' (valid keys: 'max_off_nadir_deg', "
-            "'min_sin_zeta')");
+            "'min_sin_zeta', 'max_reference_samples', 'max_reference_steps', "
+            "'max_simulation_steps')");
 }
 
 TEST(ScenarioTest, KeyOfAnotherVariantIsRejected) {
@@ -895,7 +896,8 @@ TEST(ScenarioTest, WorkCapsAreExactAndOverridable) {
   EXPECT_NO_THROW(Parse(doc));
   doc["limits"] = {{"max_simulation_steps", 0}};
   EXPECT_EQ(ErrorOf(doc).what,
-            "paper.json: limits.max_simulation_steps: expected a number in [1, 1e+12], found 0");
+            "paper.json: limits.max_simulation_steps: expected a number in [1, 1000000000000], "
+            "found 0");
 }
 
 TEST(ScenarioTest, HugeInertiaIsRefusedAtTheEntry) {
@@ -923,8 +925,10 @@ TEST(ScenarioTest, CustomEarthRadiusHasAPlausibilityRange) {
   EXPECT_EQ(ErrorOf(doc).what,
             "paper.json: earth.semi_major_axis_m: expected a number in [100000, 100000000], "
             "found 1000000000000");
-  doc["earth"]["semi_major_axis_m"] = 1e8;  // the top of the range loads
+  // The top of the range loads (with a span: one orbit of that body lasts 3.5 days).
+  doc["earth"]["semi_major_axis_m"] = 1e8;
   doc["orbit"]["radius_m"] = 1.0007e8;
+  doc["imaging"] = {{"duration_s", 300}};
   EXPECT_NO_THROW(Parse(doc));
 }
 
