@@ -33,15 +33,7 @@ set(ACSROUTE_WARNINGS -Wall -Wextra -Wpedantic)
 if(ACSROUTE_WERROR)
   list(APPEND ACSROUTE_WARNINGS -Werror)
 endif()
-if(ACSROUTE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++'s std::regex when the
-  # sanitizers instrument -O1 code (the Release build, which sees the same code, is clean).
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    add_compile_options(-Wno-maybe-uninitialized)
-  endif()
-  add_link_options(-fsanitize=address,undefined)
-endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/Sanitizers.cmake)  # ACSROUTE_SANITIZE, ACSROUTE_FUZZ
 
 # Layers (docs/architecture.md), lowest first. Each is a library of its own, src/<layer>/*.cpp
 # with its headers in include/acsroute/<layer>/, and links only the layer below it. A layer's
@@ -138,6 +130,7 @@ if(ACSROUTE_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/deps/check-link-packages.sh
                    ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(InstallDeps.CoversEveryLinkedLibrary PROPERTIES SKIP_RETURN_CODE 77)
+  add_subdirectory(tests/determinism)  # scripts/determinism.sh
 endif()
 
 if(ACSROUTE_BUILD_BENCH)
@@ -150,6 +143,10 @@ if(ACSROUTE_BUILD_BENCH)
                                                benchmark::benchmark_main)
   target_compile_definitions(acsroute_bench PRIVATE
     ACSROUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
+
+if(ACSROUTE_FUZZ)
+  add_subdirectory(fuzz)  # libFuzzer harnesses (cmake/Sanitizers.cmake, scripts/fuzz.sh)
 endif()
 
 # Install rules and the exported CMake package acsroute (docs/install.md).

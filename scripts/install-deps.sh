@@ -16,6 +16,10 @@ packages=(
   # come from liblapack-dev and libblas-dev (issue 10), gfortran's from libgfortran-12-dev.
   coinor-libipopt-dev libmumps-seq-dev liblapack-dev libblas-dev libgfortran-12-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # The clang sanitizer build and the fuzzers (issue 12, scripts/test.sh, scripts/fuzz.sh): clang
+  # itself; libclang-rt-14-dev, clang's sanitizer and libFuzzer runtimes (only recommended by
+  # clang); libomp-14-dev, LLVM's OpenMP runtime, which clang's -fopenmp links (g++ uses libgomp).
+  clang libclang-rt-14-dev libomp-14-dev
   # Report tests: headless rendering of the HTML report (large, ~100 MB with its libraries) and
   # an independent XML parser (xmllint). The tests skip with a message when these are absent.
   chromium libxml2-utils
