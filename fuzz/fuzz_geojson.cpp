@@ -1,23 +1,29 @@
 // libFuzzer harness: the GeoJSON reader (io/geojson.hpp), both a route's LineString (as a
 // scenario's "route": {"type": "geojson", "file": ...} reads it) and a FeatureCollection of
-// routes (as `acsroute batch` reads one). Bad input must end in an InputError.
+// routes (as `acsroute batch` reads one), from the file's text on (ParseJsonText, as
+// ReadGeoJsonLineString does after reading the file). Bad input must end in an InputError.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include "acsroute/io/geojson.hpp"
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/json_reader.hpp"
-#include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::filesystem::path file = acsroute::fuzz::WriteInput(data, size, "route.geojson");
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  nlohmann::json doc;
   try {
-    (void)acsroute::ReadGeoJsonLineString(file);
+    doc = acsroute::ParseJsonText(text, "route.geojson");
+  } catch (const acsroute::InputError&) {
+    return 0;
+  }
+  try {
+    (void)acsroute::ParseGeoJsonLineString(doc, "route.geojson");
   } catch (const acsroute::InputError&) {
   }
   try {
-    const nlohmann::json doc = acsroute::ReadJsonFile(file);
-    (void)acsroute::ParseGeoJsonFeatureCollection(doc, file.string());
+    (void)acsroute::ParseGeoJsonFeatureCollection(doc, "route.geojson");
   } catch (const acsroute::InputError&) {
   }
   return 0;

@@ -1,14 +1,17 @@
-// libFuzzer harness: the route-set reader of `acsroute batch` (batch/batch.hpp ReadRouteSet:
-// JSON Lines, a JSON array or a GeoJSON FeatureCollection) over the paper scenario as the base,
+// libFuzzer harness: the route-set reader of `acsroute batch` (batch/batch.hpp ParseRouteSet, as
+// ReadRouteSet runs it on the file's text: JSON Lines, a JSON array or a GeoJSON
+// FeatureCollection) over the paper scenario as the base,
 // then each candidate's scenario as the batch parses it (ParseScenario of the merge-patched
 // document), without evaluating it. Bad input must end in an InputError, for the whole set or
 // as a candidate's error.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include "acsroute/batch/batch.hpp"
 #include "acsroute/io/input_error.hpp"
+#include "acsroute/io/json_reader.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "fuzz_support.hpp"
 
@@ -20,10 +23,11 @@ constexpr std::size_t kMaxCandidatesParsed = 16;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::filesystem::path& dir = acsroute::fuzz::WorkDir();
-  const std::filesystem::path file = acsroute::fuzz::WriteInput(data, size, "routes.jsonl");
+  static const nlohmann::json base = acsroute::ReadJsonFile(dir / "paper-l1000.json");
+  const std::string text(reinterpret_cast<const char*>(data), size);
   acsroute::RouteSet set;
   try {
-    set = acsroute::ReadRouteSet(file, dir / "paper-l1000.json");
+    set = acsroute::ParseRouteSet(text, "routes.jsonl", base);
   } catch (const acsroute::InputError&) {
     return 0;
   }

@@ -1,9 +1,9 @@
 #pragma once
 /// @file fuzz_support.hpp
-/// What the libFuzzer harnesses of fuzz/ share (fuzz/README.md): a private working directory in
-/// which the input is written as a file, so that the harnesses go through the same file readers
-/// as the CLI, with the shipped scenarios and route files next to it, so that relative "base" and
-/// route "file" references of the seeds resolve.
+/// What the libFuzzer harnesses of fuzz/ share (fuzz/README.md): a private working directory
+/// with the shipped scenarios and route files in it, so that relative "base" and route "file"
+/// references of the seeds resolve, and in which a harness without a text entry point writes its
+/// input as a file.
 
 #include <unistd.h>
 

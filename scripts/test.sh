@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Builds and runs the whole test suite: formatting check, a Release build with warnings as
-# errors, the install rules checked with a consumer project against the installed package
-# (scripts/check-install.sh, from that build), then the same tests built with AddressSanitizer +
-# UndefinedBehaviorSanitizer.
+# errors (GCC), the install rules checked with a consumer project against the installed package
+# (scripts/check-install.sh, from that build), then the same tests built by clang with
+# AddressSanitizer + UndefinedBehaviorSanitizer (plus clang's float-cast-overflow and
+# implicit-conversion checks, cmake/Sanitizers.cmake) and libFuzzer instrumentation, the
+# determinism check across the two compilers and thread counts (scripts/determinism.sh), and
+# every fuzz harness of that build for 30 s (scripts/fuzz.sh). About 20 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -21,12 +24,23 @@ ctest --test-dir build --output-on-failure -j2 --timeout 300
 echo "== install + consumer project"
 bash scripts/check-install.sh build  # reuses the Release build
 
-echo "== ASan/UBSan build + tests"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DACSROUTE_WERROR=ON \
-  -DACSROUTE_SANITIZE=ON -DACSROUTE_BUILD_BENCH=OFF
-cmake --build build-asan -j2
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j2 --timeout 600
+# One clang build serves the sanitizer suite and the fuzzers: every target is instrumented with
+# -fsanitize=fuzzer-no-link and the harnesses link into it (GCC's own ASan/UBSan build is left
+# out: clang's checks are a superset, and GCC's warnings are covered by the Release build).
+echo "== clang ASan/UBSan build + tests (+ fuzz harnesses)"
+cmake -S . -B build-clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DACSROUTE_WERROR=ON -DACSROUTE_SANITIZE=ON -DACSROUTE_FUZZ=ON \
+  -DACSROUTE_BUILD_BENCH=OFF
+cmake --build build-clang -j2
+# halt_on_error=1 also makes the recoverable implicit-conversion checks fatal.
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-clang --output-on-failure -j2 --timeout 600
+
+echo "== determinism: GCC Release vs clang, 1 and 2 threads"
+bash scripts/determinism.sh build build-clang
+
+echo "== fuzz: every harness 30 s"
+ACSROUTE_FUZZ_BUILD=build-clang bash scripts/fuzz.sh 30
 
 echo "== benchmarks build (smoke run)"
 ./build/acsroute_bench --benchmark_min_time=0.01 >/dev/null
