@@ -5,7 +5,7 @@
 # AddressSanitizer + UndefinedBehaviorSanitizer (plus clang's float-cast-overflow and
 # implicit-conversion checks, cmake/Sanitizers.cmake) and libFuzzer instrumentation, the
 # determinism check across the two compilers and thread counts (scripts/determinism.sh), and
-# every fuzz harness of that build for 30 s (scripts/fuzz.sh). About 20 minutes on 2 cores.
+# every fuzz harness of that build for 30 s (scripts/fuzz.sh). About 21 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
