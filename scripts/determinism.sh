@@ -16,8 +16,9 @@ if [ $# -lt 1 ] || [ $# -gt 2 ]; then
   exit 2
 fi
 # The keys whose values are wall-clock measurements, removed at any depth before comparing:
-#   time_s  tune --json solvers.*.time_s (each solver's run time), and the same in batch rows
-timing_keys=(time_s)
+#   time_s    tune --json solvers[].time_s and tuning.solvers[].time_s (each solver's run time)
+#   timing_s  tune --json timing_s (wall time of check, tune, simulate)
+timing_keys=(time_s timing_s)
 drop=()
 for k in "${timing_keys[@]}"; do drop+=(--drop "$k"); done
 
