@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/scenario.hpp"
@@ -27,8 +28,11 @@ json LineString(json coordinates) {
 json Feature(json geometry) {
   return {{"type", "Feature"}, {"properties", json::object()}, {"geometry", std::move(geometry)}};
 }
-json Collection(json features) {
-  return {{"type", "FeatureCollection"}, {"features", std::move(features)}};
+// The features as a vector: a one-element braced list converted to json is the element itself
+// with clang (CWG 2137: copy-initialisation from a single element of the same type) and an array
+// with GCC, so `json features = {f}` would make the test depend on the compiler.
+json Collection(std::vector<json> features) {
+  return {{"type", "FeatureCollection"}, {"features", json(std::move(features))}};
 }
 
 std::string ErrorOf(const json& doc) {
