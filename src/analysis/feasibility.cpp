@@ -298,7 +298,7 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
   // 1. Curvature screen (soft): bound (12) at each sample's range with the scenario's
   //    min sin(zeta).
   {
-    Check c{"curvature", 0, 0, "1/m", std::nullopt, true, false, 0, 0, {}, {}};
+    Check c{"curvature", 0, 0, "1/m", std::nullopt, true, false, 0, 0, Eigen::Vector3d::Zero(), {}};
     double worst_ratio = -1;
     res.curvature_bound = std::numeric_limits<double>::infinity();
     for (const ReferenceSample& s : S) {
@@ -400,7 +400,8 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
       }
     };
     // Visibility: min elevation of the satellite above the target's horizon.
-    Check vis{"visibility", 90, 0, "deg", std::nullopt, true, true, 0, 0, {}, {}};
+    Check vis{
+        "visibility", 90, 0, "deg", std::nullopt, true, true, 0, 0, Eigen::Vector3d::Zero(), {}};
     Check off{"off_nadir",
               0,
               reference_options.max_off_nadir * kDegPerRad,
@@ -410,11 +411,21 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
               true,
               0,
               0,
-              {},
+              Eigen::Vector3d::Zero(),
               {}};
-    Check sz{"sin_zeta", 1, reference_options.min_sin_zeta, "-", std::nullopt, true, true, 0, 0,
-             {},         {}};
-    Check tg{"tangent_e2", 1, kDegenerateSinZeta, "-", std::nullopt, true, true, 0, 0, {}, {}};
+    Check sz{"sin_zeta", 1, reference_options.min_sin_zeta, "-", std::nullopt, true, true,
+             0,          0, Eigen::Vector3d::Zero(),        {}};
+    Check tg{"tangent_e2",
+             1,
+             kDegenerateSinZeta,
+             "-",
+             std::nullopt,
+             true,
+             true,
+             0,
+             0,
+             Eigen::Vector3d::Zero(),
+             {}};
     // The samples plus, if the synthesis stopped, the geometry at the failing point itself (real
     // values there, never placeholders).
     std::vector<ReferenceSample> geo(S.begin(), S.end());
@@ -447,8 +458,8 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
     // synthesis stopped, where it stopped (the route's end p_end when the route ran out).
     const double requested = std::isnan(reference_options.duration) ? res.reference.duration
                                                                     : reference_options.duration;
-    Check span{"span", res.reference.duration, requested, "s", std::nullopt, true, true, 0, 0, {},
-               {}};
+    Check span{"span", res.reference.duration,  requested, "s", std::nullopt, true, true, 0,
+               0,      Eigen::Vector3d::Zero(), {}};
     if (!S.empty()) {
       span.worst_t = S.back().t;
       span.worst_p = S.back().p;

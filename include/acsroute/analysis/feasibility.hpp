@@ -30,7 +30,10 @@ struct Check {
   bool hard = true;    ///< hard checks decide the verdict; the curvature screen is soft
   double worst_t = 0;  ///< [s] where the margin is smallest
   double worst_p = 0;  ///< route parameter there
-  Eigen::Vector3d worst_p_EoT_E = Eigen::Vector3d::Zero();  ///< [m] target there
+  /// [m] target there (zero where no point was evaluated). In an aggregate initialiser pass
+  /// Eigen::Vector3d::Zero(), not {}: Eigen's default constructor leaves the vector
+  /// uninitialised (GCC and clang then printed different "worst" points).
+  Eigen::Vector3d worst_p_EoT_E = Eigen::Vector3d::Zero();
   std::string reason;  ///< a sentence if failed, empty otherwise
 };
 
