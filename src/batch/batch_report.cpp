@@ -13,10 +13,6 @@ std::string Num(const std::optional<double>& v, const char* unit = "") {
   return v ? FormatQuantity(*v, unit) : "-";
 }
 
-std::string Percent(const std::optional<double>& v) {
-  return v ? FormatNumber(100.0 * *v, 3) + " %" : "-";
-}
-
 ReportStatus RowStatus(const BatchRow& r) {
   if (r.verdict != "feasible") return ReportStatus::kFail;
   if (r.min_hard_margin && *r.min_hard_margin < kMarginalMargin) return ReportStatus::kWarn;
@@ -86,7 +82,7 @@ ReportDocument BuildBatchReport(const BatchOutcome& o, const BatchReportInfo& in
   for (const BatchRow& r : o.rows) {
     std::string why = r.error;
     for (const std::string& s : r.reasons) why += (why.empty() ? "" : "; ") + s;
-    t.rows.push_back({r.id, r.verdict, Percent(r.min_hard_margin),
+    t.rows.push_back({r.id, r.verdict, FormatMargin(r.min_hard_margin),
                       r.binding_check.empty() ? "-" : r.binding_check,
                       r.gains_source.empty() ? "-" : r.gains_source, Num(r.k_a, "N m"),
                       Num(r.k_omega, "N m s"), Num(r.predicted_max_displacement, "m"),

@@ -3,14 +3,15 @@
 #include "acsroute/analysis/feasibility.hpp"
 #include "acsroute/io/feasibility_io.hpp"
 #include "acsroute/io/scenario.hpp"
+#include "acsroute/report/console_summary.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 #include "option_checks.hpp"
 
 namespace acsroute::cli {
 
 void SetupCheck(CLI::App& app, CheckOptions& opt) {
-  app.add_option("SCENARIO", opt.scenario, "scenario JSON file")->required();
-  app.add_flag("--json", opt.json, "print the result as JSON (stable keys, units in names)");
+  AddScenarioAndJson(app, opt.scenario, opt.json, "the result");
   app.add_option("--sample-interval", opt.sample_interval_s,
                  "seconds between evaluations along the reference (peaks are refined between)")
       ->check(NumberIn(FeasibilityOptions::kSampleIntervalRange, "s"))
@@ -25,10 +26,8 @@ int RunCheck(const CheckOptions& opt) {
   fo.step = std::min(fo.step, opt.sample_interval_s);
   const FeasibilityResult r = CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft,
                                                sc.mission.disturbances, fo);
-  if (opt.json)
-    fmt::print("{}\n", FeasibilityJson(sc, r).dump(2));
-  else
-    fmt::print("{}", FeasibilityText(sc, r));
+  PrintJsonOrSummary(
+      opt.json, [&] { return FeasibilityJson(sc, r); }, [&] { return BuildCheckSummary(sc, r); });
   return r.feasible ? kOk : kInfeasible;
 }
 

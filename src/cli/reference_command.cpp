@@ -2,13 +2,14 @@
 
 #include "acsroute/io/reference_io.hpp"
 #include "acsroute/io/scenario.hpp"
+#include "acsroute/report/console_summary.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 
 namespace acsroute::cli {
 
 void SetupReference(CLI::App& app, ReferenceOptions& opt) {
-  app.add_option("SCENARIO", opt.scenario, "scenario JSON file")->required();
-  app.add_flag("--json", opt.json, "print the summary as JSON (stable keys, units in names)");
+  AddScenarioAndJson(app, opt.scenario, opt.json, "the summary");
   app.add_option("--csv", opt.csv, "write the reference time series to this CSV file");
 }
 
@@ -17,10 +18,9 @@ int RunReference(const ReferenceOptions& opt) {
   const ReferenceGenerator gen = sc.reference_generator();
   const ReferenceTrajectory traj = SynthesizeReference(gen, sc.reference_options());
   if (!opt.csv.empty()) WriteReferenceCsv(opt.csv, sc, traj);
-  if (opt.json)
-    fmt::print("{}\n", ReferenceSummaryJson(sc, traj).dump(2));
-  else
-    fmt::print("{}", ReferenceSummaryText(sc, traj));
+  PrintJsonOrSummary(
+      opt.json, [&] { return ReferenceSummaryJson(sc, traj); },
+      [&] { return BuildReferenceSummary(sc, traj); });
   return traj.failure ? kInfeasible : kOk;
 }
 

@@ -7,18 +7,19 @@
 #include "acsroute/io/pipeline_io.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
+#include "acsroute/report/console_summary.hpp"
 #include "acsroute/report/feasibility_report.hpp"
 #include "acsroute/report/report.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 
 namespace acsroute::cli {
 
 void SetupRun(CLI::App& app, RunOptions& opt) {
-  app.add_option("SCENARIO", opt.scenario, "scenario JSON file")->required();
+  AddScenarioAndJson(app, opt.scenario, opt.json, "the result");
   app.add_option("--report", opt.reports,
                  "write a feasibility report: FILE.html (self-contained) or FILE.md (plots as SVG "
                  "files beside it); repeatable");
-  app.add_flag("--json", opt.json, "print the result as JSON (stable keys, units in names)");
   app.add_flag("--retune", opt.retune, "design gains even when the scenario gives them");
 }
 
@@ -49,10 +50,9 @@ int RunRun(const RunOptions& opt) {
       if (!opt.json) fmt::print(stderr, "wrote {}\n", path);
     }
   }
-  if (opt.json)
-    fmt::print("{}\n", PipelineResultJson(sc, r, true).dump(2));
-  else
-    fmt::print("{}{}", FeasibilityText(sc, r.check), TuneText(sc, r));
+  PrintJsonOrSummary(
+      opt.json, [&] { return PipelineResultJson(sc, r, true); },
+      [&] { return BuildPipelineSummary(sc, r, true); });
   return r.verdict == Verdict::kFeasible ? kOk : kInfeasible;
 }
 

@@ -5,14 +5,15 @@
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/io/simulation_io.hpp"
+#include "acsroute/report/console_summary.hpp"
 #include "acsroute/simulation/simulation.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 
 namespace acsroute::cli {
 
 void SetupSimulate(CLI::App& app, SimulateOptions& opt) {
-  app.add_option("SCENARIO", opt.scenario, "scenario JSON file")->required();
-  app.add_flag("--json", opt.json, "print the summary as JSON (stable keys, units in names)");
+  AddScenarioAndJson(app, opt.scenario, opt.json, "the summary");
   app.add_option("--csv", opt.csv, "stream the time series to this CSV file");
 }
 
@@ -37,10 +38,9 @@ int RunSimulate(const SimulateOptions& opt) {
         if (csv) csv->Write(r);
       });
   if (csv) csv->Finish();
-  if (opt.json)
-    fmt::print("{}\n", SimulationSummaryJson(sc, sc.mission.control, s).dump(2));
-  else
-    fmt::print("{}", SimulationSummaryText(sc, sc.mission.control, s));
+  PrintJsonOrSummary(
+      opt.json, [&] { return SimulationSummaryJson(sc, sc.mission.control, s); },
+      [&] { return BuildSimulationSummary(sc, sc.mission.control, s); });
   return s.failure ? kInfeasible : kOk;
 }
 

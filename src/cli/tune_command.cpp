@@ -3,13 +3,14 @@
 #include "acsroute/io/pipeline_io.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
+#include "acsroute/report/console_summary.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 
 namespace acsroute::cli {
 
 void SetupTune(CLI::App& app, TuneOptions& opt) {
-  app.add_option("SCENARIO", opt.scenario, "scenario JSON file")->required();
-  app.add_flag("--json", opt.json, "print the result as JSON (stable keys, units in names)");
+  AddScenarioAndJson(app, opt.scenario, opt.json, "the result");
   app.add_flag("--no-confirm", opt.no_confirm,
                "skip the closed-loop simulation that confirms the predicted bounds");
   app.add_option("--solver", opt.solver, "optimiser(s) to run")
@@ -24,10 +25,9 @@ int RunTune(const TuneOptions& opt) {
   po.confirm = !opt.no_confirm;
   po.solver = opt.solver;
   const PipelineResult r = RunPipeline(sc, po);
-  if (opt.json)
-    fmt::print("{}\n", PipelineResultJson(sc, r, true).dump(2));
-  else
-    fmt::print("{}", TuneText(sc, r));
+  PrintJsonOrSummary(
+      opt.json, [&] { return PipelineResultJson(sc, r, true); },
+      [&] { return BuildPipelineSummary(sc, r, false); });
   return r.verdict == Verdict::kFeasible ? kOk : kInfeasible;
 }
 

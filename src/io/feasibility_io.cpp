@@ -53,32 +53,4 @@ nlohmann::json FeasibilityJson(const Scenario& sc, const FeasibilityResult& r) {
   return j;
 }
 
-std::string FeasibilityText(const Scenario& sc, const FeasibilityResult& r) {
-  std::string out =
-      fmt::format("scenario  {}\nroute     {}\n", sc.name, sc.mission.route->Describe());
-  out += fmt::format("{:<13} {:>12} {:>12} {:<6} {:>10}  {:<4} {:>9}\n", "check", "value", "limit",
-                     "unit", "margin", "ok", "worst t/s");
-  for (const Check& c : r.checks) {
-    const std::string margin =
-        c.margin ? fmt::format("{:+.1f}%", 100 * *c.margin) : std::string("-");
-    out += fmt::format("{:<13} {:>12.4g} {:>12.4g} {:<6} {:>10}  {:<4} {:>9.1f}{}\n", c.name,
-                       c.value, c.limit, c.unit, margin, c.passed ? "yes" : "NO", c.worst_t,
-                       c.hard ? "" : "  (estimate)");
-  }
-  out += fmt::format(
-      "omega_max {:.4g} rad/s; bound (12) {:.3e} 1/m (radius >= {:.0f} km); max route curvature "
-      "{:.3e} 1/m; curvature screen {} the torque check\n",
-      r.omega_max, r.curvature_bound, r.curvature_bound > 0 ? 1e-3 / r.curvature_bound : INFINITY,
-      r.max_route_curvature, r.curvature_agrees_with_torque ? "agrees with" : "DISAGREES with");
-  std::string deadband;
-  for (Eigen::Index j = 0; j < r.deadband_fraction.size(); ++j)
-    deadband += fmt::format("{}{} {:.1f}%", j ? ", " : "",
-                            WheelName(sc.mission.spacecraft.wheels, static_cast<int>(j)),
-                            100 * r.deadband_fraction[j]);
-  out += fmt::format("deadband  fraction of the span below the min torque: {}\n", deadband);
-  out += fmt::format("verdict   {}\n", r.feasible ? "FEASIBLE" : "INFEASIBLE");
-  for (const std::string& s : r.reasons) out += fmt::format("  - {}\n", s);
-  return out;
-}
-
 }  // namespace acsroute

@@ -151,41 +151,4 @@ json PipelineResultJson(const Scenario& sc, const PipelineResult& r, bool timing
   return j;
 }
 
-std::string TuneText(const Scenario& sc, const PipelineResult& r) {
-  std::string out = fmt::format("scenario {}: {}\n", sc.name, VerdictName(r.verdict));
-  if (r.tuning) {
-    const TuningResult& t = *r.tuning;
-    out += fmt::format("gains: k_a = {:.5g} N m, k_omega = {:.5g} N m s ({})\n", t.k_a, t.k_omega,
-                       t.verdict);
-    for (const SolverResult& s : t.solvers)
-      out += fmt::format(
-          "  {:6s} {:8s} k_a {:.6g} N m, k_omega {:.6g} N m s, objective {:.8f}, "
-          "{} iterations, {:.1f} ms: {}\n",
-          s.solver, s.success ? "ok" : "FAILED", s.k_a, s.k_omega, s.objective, s.iterations,
-          1e3 * s.time_s, s.status);
-    out += fmt::format("  {}\n", t.agreement);
-  } else {
-    out += fmt::format("gains ({}): k_a = {:.5g} N m, k_omega = {:.5g} N m s\n",
-                       GainsSourceName(r.gains_source), r.control.k_a, r.control.k_omega);
-  }
-  if (r.predicted) {
-    const Prediction& p = *r.predicted;
-    for (int i = 0; i < 3; ++i)
-      out += fmt::format(
-          "  axis {}: w_n {:.4g} rad/s, zeta {:.4g} ({}), |a| <= {:.4g} rad, "
-          "|w| <= {:.4g} rad/s\n",
-          "xyz"[i], p.axes[i].w_n, p.axes[i].zeta, ToString(p.axes[i].regime),
-          p.axes[i].attitude_tight, p.axes[i].rate_tight);
-  }
-  if (!r.confirmation.empty()) {
-    out += fmt::format("  {:<38s} {:>12s} {:>12s} {:>7s}\n", "quantity", "predicted", "simulated",
-                       "ratio");
-    for (const ConfirmationRow& c : r.confirmation)
-      out += fmt::format("  {:<38s} {:>12.4g} {:>12.4g} {:>7.3f}{}\n", c.quantity, c.predicted,
-                         c.simulated, c.ratio, c.exceeded ? "  EXCEEDS BOUND: " + c.note : "");
-  }
-  for (const std::string& s : r.reasons) out += fmt::format("  - {}\n", s);
-  return out;
-}
-
 }  // namespace acsroute

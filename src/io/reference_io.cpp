@@ -61,31 +61,6 @@ nlohmann::json ReferenceSummaryJson(const Scenario& sc, const ReferenceTrajector
   return j;
 }
 
-std::string ReferenceSummaryText(const Scenario& sc, const ReferenceTrajectory& traj) {
-  const ReferenceSummary s = Summarize(traj);
-  std::string out;
-  out += fmt::format("scenario   {}\n", sc.name);
-  out += fmt::format("route      {}\n", sc.mission.route->Describe());
-  out += fmt::format("span       {:.1f} s, {} samples, route length {:.1f} km\n", s.duration,
-                     s.samples, s.route_length / 1e3);
-  out += fmt::format("range      {:.1f} .. {:.1f} km\n", s.min_range / 1e3, s.max_range / 1e3);
-  out += fmt::format("off-nadir  max {:.2f} deg (limit {:.2f} deg)\n", s.max_off_nadir * kDegPerRad,
-                     sc.mission.limits.max_off_nadir * kDegPerRad);
-  out += fmt::format("sin(zeta)  min {:.4f} (limit {:.4f})\n", s.min_sin_zeta,
-                     sc.mission.limits.min_sin_zeta);
-  out += fmt::format("rate       max |w_IR_R| {:.3e} rad/s, max |dw/dt| {:.3e} rad/s^2\n",
-                     s.max_reference_rate, s.max_reference_acceleration);
-  out += fmt::format("residual   constraints (2): {:.2e} m/s ({:.1e} of V)\n",
-                     s.max_image_velocity_residual,
-                     s.max_image_velocity_residual / sc.mission.spacecraft.camera.image_velocity);
-  if (traj.failure)
-    out += fmt::format("GEOMETRY FAILURE ({}): {}\n", GeometryFailureName(traj.failure->kind),
-                       traj.failure->message);
-  else
-    out += "geometry   ok\n";
-  return out;
-}
-
 void WriteReferenceCsv(const std::filesystem::path& path, const Scenario& sc,
                        const ReferenceTrajectory& traj) {
   AtomicFile file(path);

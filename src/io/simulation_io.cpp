@@ -40,28 +40,6 @@ nlohmann::json SimulationSummaryJson(const Scenario& sc, const ControllerOptions
   return j;
 }
 
-std::string SimulationSummaryText(const Scenario& sc, const ControllerOptions& ctl,
-                                  const SimulationSummary& s) {
-  std::string o =
-      fmt::format("scenario      {}\ngains         k_a = {:.4g} N m, k_omega = {:.4g} N m s\n",
-                  sc.name, ctl.k_a, ctl.k_omega);
-  o += fmt::format("span          {:.1f} s, {} integrator steps\n", s.duration, s.steps);
-  o += fmt::format("attitude err  max |alpha| = {:.3e}, {:.3e}, {:.3e} rad (2-3-1)\n",
-                   s.max_attitude_error.x(), s.max_attitude_error.y(), s.max_attitude_error.z());
-  o += fmt::format("rate err      max |w_rel| = {:.3e}, {:.3e}, {:.3e} rad/s\n",
-                   s.max_rate_error.x(), s.max_rate_error.y(), s.max_rate_error.z());
-  o += fmt::format("displacement  max {:.3f} m\n", s.max_displacement);
-  o += fmt::format("image vel err max |dV2| (along) {:.3e} m/s, |dV3| (cross) {:.3e} m/s\n",
-                   s.max_dV_along, s.max_dV_cross);
-  o += fmt::format(
-      "actuators     saturated {:.1f}%, deadband {:.1f}%, momentum-saturated {:.1f}% of "
-      "updates; max lost torque {:.3e} N m\n",
-      100 * s.saturated_fraction, 100 * s.deadband_fraction, 100 * s.momentum_saturated_fraction,
-      s.max_lost_torque);
-  if (s.failure) o += fmt::format("FAILURE       {}\n", *s.failure);
-  return o;
-}
-
 SimulationCsvWriter::SimulationCsvWriter(const std::filesystem::path& path, int n_wheels)
     : file_(path) {
   std::vector<std::string> header = {

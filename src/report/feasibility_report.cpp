@@ -12,6 +12,7 @@
 #include "acsroute/math/angles.hpp"
 #include "acsroute/math/check.hpp"
 #include "acsroute/models/earth.hpp"
+#include "feasibility_sections.hpp"
 
 namespace acsroute {
 namespace {
@@ -27,25 +28,6 @@ std::string Q(double v, std::string_view unit) {
   return FormatQuantity(v, unit == "-" ? std::string_view() : unit);
 }
 std::string N(double v) { return FormatNumber(v); }
-
-std::string Percent(const std::optional<double>& margin) {
-  if (!margin) return "-";
-  if (!std::isfinite(*margin)) return FormatNumber(*margin);
-  // Lower limits far below the value (sin zeta against 1e-9) give margins of 1e10 %: those
-  // are written with 3 significant digits instead of a string of digits.
-  const double pct = 100.0 * *margin;
-  if (std::abs(pct) < 1e4) return fmt::format("{:+.1f}%", pct);
-  const std::string sci = fmt::format("{:.2e}", pct);  // "1.19e+05" -> "1.19e5"
-  const std::size_t e = sci.find('e');
-  return (pct > 0 ? "+" : "") + sci.substr(0, e) + "e" +
-         std::to_string(std::stoi(sci.substr(e + 1))) + "%";
-}
-
-std::string Join(const std::vector<std::string>& parts, const std::string& sep) {
-  std::string out;
-  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
-  return out;
-}
 
 // The ±limit lines of a per-wheel limit: one line when every wheel has the same limit.
 void AddWheelLimits(Plot* p, const WheelVector& limit, const char* what, const char* unit,
@@ -169,7 +151,7 @@ VerdictBox MakeVerdict(const Scenario& sc, const PipelineResult& r) {
     case Verdict::kInfeasible:
       v.status = ReportStatus::kFail;
       v.text = "Infeasible";
-      if (!r.reasons.empty()) v.text += ": " + Join(r.reasons, " ");
+      if (!r.reasons.empty()) v.text += ": " + JoinText(r.reasons, " ");
       if (v.text.back() != '.') v.text += ".";
       break;
     case Verdict::kFeasible:
@@ -200,7 +182,7 @@ ReportSection SummarySection(const Scenario& sc, const PipelineResult& r, const 
                 {}};
   for (const Check& c : r.check.checks) {
     if (!c.hard) continue;
-    t.rows.push_back({c.name, Q(c.value, c.unit), Q(c.limit, c.unit), Percent(c.margin),
+    t.rows.push_back({c.name, Q(c.value, c.unit), Q(c.limit, c.unit), FormatMargin(c.margin),
                       c.passed ? "pass" : "FAIL"});
     t.row_status.push_back(c.passed ? ReportStatus::kOk : ReportStatus::kFail);
   }
@@ -222,22 +204,14 @@ ReportSection SummarySection(const Scenario& sc, const PipelineResult& r, const 
       const bool ok = row.value <= row.limit;
       const std::optional<double> margin =
           row.value > 0 ? std::optional<double>(row.limit / row.value - 1) : std::nullopt;
-      t.rows.push_back({row.name, Q(row.value, row.unit), Q(row.limit, row.unit), Percent(margin),
-                        ok ? "pass" : "FAIL"});
+      t.rows.push_back({row.name, Q(row.value, row.unit), Q(row.limit, row.unit),
+                        FormatMargin(margin), ok ? "pass" : "FAIL"});
       t.row_status.push_back(ok ? ReportStatus::kOk : ReportStatus::kFail);
     }
   }
   if (!t.rows.empty()) s.blocks.push_back(t);
 
-  ReportKeyValues kv;
-  const ReferenceSummary& ref = r.reference_summary;
-  kv.items.push_back({"imaging span", Q(ref.duration, "s")});
-  kv.items.push_back({"route length imaged", Q(ref.route_length / 1000.0, "km")});
-  kv.items.push_back({"max off-nadir angle", Q(ref.max_off_nadir * kDegPerRad, "deg")});
-  kv.items.push_back({"min sin(zeta)", N(ref.min_sin_zeta)});
-  kv.items.push_back({"max reference rate |w_IR|", Q(ref.max_reference_rate, "rad/s")});
-  kv.items.push_back({"range to the target", fmt::format("{} .. {}", Q(ref.min_range / 1000, "km"),
-                                                         Q(ref.max_range / 1000, "km"))});
+  ReportKeyValues kv{detail::ReferenceItems(r.reference_summary)};
   kv.items.push_back(
       {"gains", fmt::format("k_a = {}, k_omega = {} ({})", Q(r.control.k_a, "N m"),
                             Q(r.control.k_omega, "N m s"), GainsSourceName(r.gains_source))});
@@ -321,7 +295,7 @@ ReportSection InputsSection(const Scenario& sc) {
                   N(d.inertia_error_B(2, 2))));
   add("targets", "max displacement", Q(sc.mission.targets.max_displacement, "m"));
   add("targets", "max image-velocity error", Q(sc.mission.targets.max_image_velocity_error, "m/s"));
-  add("targets", "required margin", Percent(sc.mission.targets.required_margin));
+  add("targets", "required margin", FormatMargin(sc.mission.targets.required_margin));
   add("control", "gains in the scenario",
       sc.mission.control_gains_given
           ? fmt::format("k_a = {}, k_omega = {}", Q(sc.mission.control.k_a, "N m"),
@@ -335,9 +309,24 @@ ReportSection InputsSection(const Scenario& sc) {
   return s;
 }
 
-ReportSection ChecksSection(const Scenario& sc, const PipelineResult& r) {
+}  // namespace
+
+namespace detail {
+
+std::vector<std::pair<std::string, std::string>> ReferenceItems(const ReferenceSummary& ref) {
+  return {
+      {"imaging span", Q(ref.duration, "s")},
+      {"route length imaged", Q(ref.route_length / 1000.0, "km")},
+      {"max off-nadir angle", Q(ref.max_off_nadir * kDegPerRad, "deg")},
+      {"min sin(zeta)", N(ref.min_sin_zeta)},
+      {"max reference rate |w_IR|", Q(ref.max_reference_rate, "rad/s")},
+      {"range to the target",
+       fmt::format("{} .. {}", Q(ref.min_range / 1000, "km"), Q(ref.max_range / 1000, "km"))},
+  };
+}
+
+ReportSection ChecksSection(const Scenario& sc, const FeasibilityResult& f) {
   ReportSection s{"checks", "Checks", {}};
-  const FeasibilityResult& f = r.check;
   if (f.geometry_failure)
     s.blocks.push_back(
         ReportParagraph{fmt::format("Geometry failure at t = {}: {}", Q(f.geometry_failure->t, "s"),
@@ -361,7 +350,7 @@ ReportSection ChecksSection(const Scenario& sc, const PipelineResult& r) {
     }
     const std::string result = c.passed ? (c.hard ? "pass" : "pass (estimate)")
                                         : (c.hard ? "FAIL" : "exceeded (estimate)");
-    t.rows.push_back({c.name, N(c.value), N(c.limit), c.unit, Percent(c.margin), result,
+    t.rows.push_back({c.name, N(c.value), N(c.limit), c.unit, FormatMargin(c.margin), result,
                       fmt::format("{:.1f}", c.worst_t), lat, lon});
     t.row_status.push_back(c.passed ? ReportStatus::kOk
                                     : (c.hard ? ReportStatus::kFail : ReportStatus::kWarn));
@@ -379,6 +368,14 @@ ReportSection ChecksSection(const Scenario& sc, const PipelineResult& r) {
                   Q(f.max_route_curvature, "1/m"),
                   f.curvature_agrees_with_torque ? "agrees with" : "disagrees with"),
       {}});
+  std::vector<std::string> deadband;
+  for (Eigen::Index j = 0; j < f.deadband_fraction.size(); ++j)
+    deadband.push_back(fmt::format("{} {:.1f}%",
+                                   WheelName(sc.mission.spacecraft.wheels, static_cast<int>(j)),
+                                   100 * f.deadband_fraction[j]));
+  if (!deadband.empty())
+    s.blocks.push_back(ReportKeyValues{
+        {{"time below the min torque (deadband), per wheel", JoinText(deadband, ", ")}}});
   return s;
 }
 
@@ -468,8 +465,9 @@ ReportSection GainsSection(const Scenario& sc, const PipelineResult& r) {
       s.blocks.push_back(t);
     }
     s.blocks.push_back(ReportParagraph{
-        tr.binding.empty() ? "No constraint is active at the optimum."
-                           : "Binding constraints at the optimum: " + Join(tr.binding, ", ") + ".",
+        tr.binding.empty()
+            ? "No constraint is active at the optimum."
+            : "Binding constraints at the optimum: " + JoinText(tr.binding, ", ") + ".",
         {}});
     if (!tr.agreement.empty())
       s.blocks.push_back(ReportParagraph{
@@ -517,7 +515,12 @@ ReportSection ConfirmationSection(const Scenario& sc, const PipelineResult& r) {
         "simulated maxima against the targets:",
         {}});
   }
-  const SimulationSummary& m = *r.simulation;
+  AppendSimulatedMaxima(sc, *r.simulation, &s);
+  return s;
+}
+
+void AppendSimulatedMaxima(const Scenario& sc, const SimulationSummary& m, ReportSection* out) {
+  ReportSection& s = *out;
   ReportTable t{"Simulated maxima against the targets",
                 {"quantity", "simulated", "target", "result"},
                 {},
@@ -548,8 +551,11 @@ ReportSection ConfirmationSection(const Scenario& sc, const PipelineResult& r) {
   s.blocks.push_back(kv);
   if (m.failure)
     s.blocks.push_back(ReportParagraph{"Simulation failure: " + *m.failure, ReportStatus::kFail});
-  return s;
 }
+
+}  // namespace detail
+
+namespace {
 
 // ---- plots ----------------------------------------------------------------------------------
 
@@ -879,9 +885,9 @@ ReportDocument BuildFeasibilityReport(const Scenario& sc, const PipelineResult& 
   d.verdict_status = v.status;
   d.sections.push_back(SummarySection(sc, r, v));
   d.sections.push_back(InputsSection(sc));
-  d.sections.push_back(ChecksSection(sc, r));
-  d.sections.push_back(GainsSection(sc, r));
-  d.sections.push_back(ConfirmationSection(sc, r));
+  d.sections.push_back(detail::ChecksSection(sc, r.check));
+  d.sections.push_back(detail::GainsSection(sc, r));
+  d.sections.push_back(detail::ConfirmationSection(sc, r));
   d.sections.push_back(PlotsSection(sc, r));
   d.footer = fmt::format(
       "acsroute report of {}. Method: Mashtakov & Tkachev, Keldysh Institute preprint 18, 2016. "

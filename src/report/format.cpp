@@ -107,6 +107,29 @@ std::string FormatQuantity(double value, std::string_view unit, int significant)
   return s;
 }
 
+std::string FormatMargin(const std::optional<double>& margin) {
+  if (!margin) return "-";
+  if (!std::isfinite(*margin)) return FormatNumber(*margin);
+  // Lower limits far below the value (sin zeta against 1e-9) give margins of 1e10 %: those
+  // are written with 3 significant digits instead of a string of digits.
+  const double pct = 100.0 * *margin;
+  if (std::abs(pct) < 1e4) return fmt::format("{:+.1f}%", pct);
+  const std::string sci = fmt::format("{:.2e}", pct);  // "1.19e+05" -> "1.19e5"
+  const std::size_t e = sci.find('e');
+  // One fmt::format, not a chain of string +: GCC 12 reports a false -Wrestrict on the chain.
+  return fmt::format("{}{}e{}%", pct > 0 ? "+" : "", sci.substr(0, e),
+                     std::stoi(sci.substr(e + 1)));
+}
+
+std::string JoinText(const std::vector<std::string>& parts, std::string_view separator) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i) out += separator;
+    out += parts[i];
+  }
+  return out;
+}
+
 std::vector<double> NiceTicks(double lo, double hi, int target) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return {lo};
   target = std::max(target, 2);

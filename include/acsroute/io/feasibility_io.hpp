@@ -20,7 +20,4 @@ namespace acsroute {
 /// Non-finite numbers are written as null.
 nlohmann::json FeasibilityJson(const Scenario& scenario, const FeasibilityResult& result);
 
-/// Human-readable table of the checks and the verdict.
-std::string FeasibilityText(const Scenario& scenario, const FeasibilityResult& result);
-
 }  // namespace acsroute

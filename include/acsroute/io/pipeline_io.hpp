@@ -41,7 +41,4 @@ nlohmann::json TuningJson(const TuningResult& t, bool timing);
 /// Timings are left out unless asked, so the same input gives byte-identical JSON.
 nlohmann::json PipelineResultJson(const Scenario& sc, const PipelineResult& r, bool timing);
 
-/// Human summary for `acsroute tune`: gains, solvers, predicted vs simulated table, verdict.
-std::string TuneText(const Scenario& sc, const PipelineResult& r);
-
 }  // namespace acsroute

@@ -27,9 +27,6 @@ nlohmann::json GeometryFailureJson(const GeometryFailure& failure);
 /// (null, or GeometryFailureJson with value and limit in SI).
 nlohmann::json ReferenceSummaryJson(const Scenario& scenario, const ReferenceTrajectory& traj);
 
-/// Human-readable summary (several lines, ends with a newline).
-std::string ReferenceSummaryText(const Scenario& scenario, const ReferenceTrajectory& traj);
-
 /// Writes the time series as CSV (csv.hpp dialect: shortest round-trip numbers): t_s, p, lat_deg,
 /// lon_deg (geodetic, of the target), q_IR_w, q_IR_x, q_IR_y, q_IR_z, w_IR_R_{x,y,z}_rad_s,
 /// wdot_IR_R_{x,y,z}_rad_s2, range_m, off_nadir_deg, sin_zeta. The file appears complete or not at

@@ -28,9 +28,6 @@ nlohmann::json SimulationMaximaJson(const SimulationSummary& s);
 /// max_lost_torque_Nm, steps, rejected_steps, duration_s, failure (null or message).
 nlohmann::json SimulationSummaryJson(const Scenario& sc, const ControllerOptions& ctl,
                                      const SimulationSummary& s);
-/// Human-readable summary for `acsroute simulate` (several lines, ends with a newline).
-std::string SimulationSummaryText(const Scenario& sc, const ControllerOptions& ctl,
-                                  const SimulationSummary& s);
 
 /// Streams rows to `path` through an AtomicFile (the file appears complete, by Finish(), or not
 /// at all). Columns: t_s, alpha1_rad, alpha2_rad, alpha3_rad, w_rel_x_rad_s, w_rel_y_rad_s,

@@ -4,6 +4,7 @@
 /// numbers for humans (significant digits, no exponent padding) and axis ticks (1-2-5 steps).
 /// Layer: report.
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +24,14 @@ std::string EscapeMarkdown(std::string_view text);
 std::string FormatNumber(double value, int significant = 4);
 /// FormatNumber(value) followed by a space and the unit (no space when unit is empty).
 std::string FormatQuantity(double value, std::string_view unit, int significant = 4);
+
+/// A margin (limit / value - 1, a fraction) as a signed percentage with one decimal ("+12.3%",
+/// "-4.0%"); beyond ±1e4 % with three significant digits ("+1.19e5%"), as lower limits far
+/// below the value give; "-" when there is none; FormatNumber's words for NaN and infinities.
+std::string FormatMargin(const std::optional<double>& margin);
+
+/// The parts joined with `separator` ("" for none).
+std::string JoinText(const std::vector<std::string>& parts, std::string_view separator);
 
 /// Tick values for an axis over [lo, hi] (lo <= hi, both finite): multiples k * step of a
 /// 1-2-5 step (1, 2, 5 times a power of ten) giving about `target` ticks (>= 2) inside the

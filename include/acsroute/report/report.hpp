@@ -9,6 +9,7 @@
 /// satellites: feasibility_report.hpp assembles the acsroute report from a pipeline result.
 /// Layer: io/report. docs/reports.md describes the report a reader gets.
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -73,6 +74,16 @@ std::string RenderHtml(const ReportDocument& doc);
 /// std::invalid_argument if two plots share an id.
 std::string RenderMarkdown(const ReportDocument& doc, const std::filesystem::path& svg_dir,
                            const std::string& link_prefix);
+
+/// The document as plain text for a terminal: the title, subtitle and "verdict: ..." line, then
+/// each section under its underlined heading. Paragraphs are wrapped at `width` columns (a
+/// coloured one is prefixed "WARNING: " or "FAIL: "), key-value lists are aligned on the keys,
+/// tables are aligned in columns (a column whose every cell is a number, or "-", is aligned
+/// right; a failed row is marked with "<-" after it, which is how a terminal without colour
+/// shows the HTML's red row). Plots are not drawn: each is one line naming it, so that a reader
+/// knows the HTML or Markdown report has it. Widths count UTF-8 code points, not bytes. The
+/// footer is left out (it points to the report's documentation). Never throws.
+std::string RenderText(const ReportDocument& doc, std::size_t width = 100);
 
 /// RenderHtml written atomically to `path` (WriteFileAtomic, io/atomic_file.hpp; throws
 /// std::runtime_error naming the path).

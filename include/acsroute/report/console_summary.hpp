@@ -1,0 +1,42 @@
+#pragma once
+/// @file console_summary.hpp
+/// What the one-scenario commands print on the terminal, as ReportDocuments rendered with
+/// RenderText (report.hpp). `check`, `tune` and `run` show the feasibility report's own
+/// "checks", "gains" and "confirmation" sections (feasibility_report.hpp), so the terminal and
+/// the report cannot disagree; `simulate` and `reference` have summaries of their own. The
+/// first line after the title is "verdict: " followed by the verdict word of the JSON output
+/// ("feasible", "infeasible", "geometry"; `simulate` and `reference` say "ok" or "failed") and
+/// what decided it. Units as in the report: SI with the unit printed, angles of attitude error in
+/// arcsec, geodetic coordinates and look angles in degrees. Layer: report.
+
+#include "acsroute/analysis/feasibility.hpp"
+#include "acsroute/guidance/guidance.hpp"
+#include "acsroute/io/scenario.hpp"
+#include "acsroute/models/controller.hpp"
+#include "acsroute/pipeline/pipeline.hpp"
+#include "acsroute/report/report.hpp"
+#include "acsroute/simulation/simulation.hpp"
+
+namespace acsroute {
+
+/// `check`: the verdict and the "checks" section of the report for this result.
+ReportDocument BuildCheckSummary(const Scenario& scenario, const FeasibilityResult& result);
+
+/// `tune` and `run`: the pipeline verdict and its reasons, then (with_checks, for `run`) the
+/// "checks" section, the "gains" section and the "confirmation" section of the report.
+ReportDocument BuildPipelineSummary(const Scenario& scenario, const PipelineResult& result,
+                                    bool with_checks);
+
+/// `simulate`: the gains, the span and steps, the maxima of the attitude error (2-3-1 Euler
+/// angles, arcsec), the rate error (rad/s), the ground displacement (m) and the image-velocity
+/// errors (m/s) against the scenario's targets, and the actuator statistics. The verdict is
+/// "failed" with the reason when the simulation stopped early, else "ok".
+ReportDocument BuildSimulationSummary(const Scenario& scenario, const ControllerOptions& control,
+                                      const SimulationSummary& summary);
+
+/// `reference`: the route, span, samples and length, the range, the look angles against the
+/// limits, the reference rate and acceleration and the residual of constraints (2). The verdict
+/// is "failed" with the geometry failure, else "ok".
+ReportDocument BuildReferenceSummary(const Scenario& scenario, const ReferenceTrajectory& traj);
+
+}  // namespace acsroute

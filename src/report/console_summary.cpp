@@ -1,0 +1,106 @@
+// Terminal summaries of the one-scenario commands (console_summary.hpp), built from the
+// feasibility report's sections (feasibility_sections.hpp) so that both show the same numbers.
+#include "acsroute/report/console_summary.hpp"
+
+#include <fmt/format.h>
+
+#include "acsroute/math/angles.hpp"
+#include "acsroute/math/check.hpp"
+#include "feasibility_sections.hpp"
+
+namespace acsroute {
+namespace {
+
+std::string Q(double v, std::string_view unit) { return FormatQuantity(v, unit); }
+
+// "WORD" or "WORD: what decided it" (the reasons are clauses without a full stop: "; ").
+std::string VerdictLine(const char* word, const std::vector<std::string>& reasons) {
+  return reasons.empty() ? std::string(word) : fmt::format("{}: {}", word, JoinText(reasons, "; "));
+}
+
+ReportStatus StatusOf(Verdict verdict) {
+  return verdict == Verdict::kFeasible ? ReportStatus::kOk : ReportStatus::kFail;
+}
+
+}  // namespace
+
+ReportDocument BuildCheckSummary(const Scenario& sc, const FeasibilityResult& r) {
+  ACSROUTE_THROW_UNLESS(sc.mission.route != nullptr);  // every loaded scenario has one
+  ReportDocument d;
+  d.title = "Feasibility check: " + sc.name;
+  d.subtitle = "route: " + sc.mission.route->Describe();
+  const Verdict v = r.feasible           ? Verdict::kFeasible
+                    : r.geometry_failure ? Verdict::kGeometry
+                                         : Verdict::kInfeasible;
+  d.verdict = v == Verdict::kFeasible ? "feasible: every hard check passes"
+                                      : VerdictLine(VerdictName(v), r.reasons);
+  d.verdict_status = StatusOf(v);
+  d.sections.push_back(detail::ChecksSection(sc, r));
+  return d;
+}
+
+ReportDocument BuildPipelineSummary(const Scenario& sc, const PipelineResult& r, bool with_checks) {
+  ACSROUTE_THROW_UNLESS(sc.mission.route != nullptr);
+  ReportDocument d;
+  d.title = (with_checks ? "Feasibility, gains and confirmation: " : "Gain design: ") + sc.name;
+  d.subtitle = "route: " + sc.mission.route->Describe();
+  d.verdict = r.verdict == Verdict::kFeasible && r.reasons.empty()
+                  ? std::string("feasible")
+                  : VerdictLine(VerdictName(r.verdict), r.reasons);
+  d.verdict_status = StatusOf(r.verdict);
+  if (with_checks) d.sections.push_back(detail::ChecksSection(sc, r.check));
+  d.sections.push_back(detail::GainsSection(sc, r));
+  d.sections.push_back(detail::ConfirmationSection(sc, r));
+  return d;
+}
+
+ReportDocument BuildSimulationSummary(const Scenario& sc, const ControllerOptions& control,
+                                      const SimulationSummary& m) {
+  ReportDocument d;
+  d.title = "Closed-loop simulation: " + sc.name;
+  d.verdict = m.failure ? "failed: " + *m.failure : "ok";
+  d.verdict_status = m.failure ? ReportStatus::kFail : ReportStatus::kOk;
+  ReportSection s{"simulation", "Simulation", {}};
+  std::vector<std::pair<std::string, std::string>> items{
+      {"gains",
+       fmt::format("k_a = {}, k_omega = {}", Q(control.k_a, "N m"), Q(control.k_omega, "N m s"))},
+      {"control rate", control.rate > 0 ? Q(control.rate, "Hz") : std::string("continuous")},
+  };
+  std::vector<std::string> h;
+  for (Eigen::Index j = 0; j < m.max_wheel_momentum.size(); ++j)
+    h.push_back(fmt::format("{} {}", WheelName(sc.mission.spacecraft.wheels, static_cast<int>(j)),
+                            Q(m.max_wheel_momentum[j], "N m s")));
+  if (!h.empty()) items.push_back({"max wheel momentum", JoinText(h, ", ")});
+  s.blocks.push_back(ReportKeyValues{std::move(items)});
+  detail::AppendSimulatedMaxima(sc, m, &s);
+  d.sections.push_back(std::move(s));
+  return d;
+}
+
+ReportDocument BuildReferenceSummary(const Scenario& sc, const ReferenceTrajectory& traj) {
+  ACSROUTE_THROW_UNLESS(sc.mission.route != nullptr);
+  const ReferenceSummary ref = Summarize(traj);
+  ReportDocument d;
+  d.title = "Reference motion: " + sc.name;
+  d.subtitle = "route: " + sc.mission.route->Describe();
+  d.verdict = traj.failure
+                  ? fmt::format("failed: {} at t = {}: {}", GeometryFailureName(traj.failure->kind),
+                                Q(traj.failure->t, "s"), traj.failure->message)
+                  : "ok";
+  d.verdict_status = traj.failure ? ReportStatus::kFail : ReportStatus::kOk;
+  ReportSection s{"reference", "Reference motion (sec. 2)", {}};
+  std::vector<std::pair<std::string, std::string>> items = detail::ReferenceItems(ref);
+  items.insert(items.begin() + 1, {"samples", fmt::format("{}", ref.samples)});
+  items.push_back({"off-nadir limit", Q(sc.mission.limits.max_off_nadir * kDegPerRad, "deg")});
+  items.push_back({"sin(zeta) limit", FormatNumber(sc.mission.limits.min_sin_zeta)});
+  items.push_back({"max reference acceleration", Q(ref.max_reference_acceleration, "rad/s^2")});
+  const double V = sc.mission.spacecraft.camera.image_velocity;
+  items.push_back({"residual of constraints (2)",
+                   fmt::format("{} ({} of V)", Q(ref.max_image_velocity_residual, "m/s"),
+                               FormatNumber(ref.max_image_velocity_residual / V, 2))});
+  s.blocks.push_back(ReportKeyValues{std::move(items)});
+  d.sections.push_back(std::move(s));
+  return d;
+}
+
+}  // namespace acsroute
