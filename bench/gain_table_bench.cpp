@@ -23,10 +23,19 @@ void BM_GainTable100(benchmark::State& state) {
   std::ofstream(p) << sweep.dump();
   const acsroute::Sweep sw = acsroute::LoadSweep(p);
   for (auto _ : state)
-    benchmark::DoNotOptimize(acsroute::RunGainTable(sw, static_cast<int>(state.range(0))));
+    benchmark::DoNotOptimize(
+        acsroute::RunGainTable(sw, static_cast<int>(state.range(0)), {}, state.range(1) != 0));
   state.counters["cells"] = static_cast<double>(sw.cells());
   std::filesystem::remove(p);
 }
-BENCHMARK(BM_GainTable100)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+// Arguments: workers, and whether they are processes (1) or threads (0).
+BENCHMARK(BM_GainTable100)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->ArgNames({"workers", "processes"})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace

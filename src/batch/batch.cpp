@@ -190,6 +190,9 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
     task.count = todo.size();
     task.base_dir = base_dir;
     task.threads = options.threads;
+    task.processes = options.processes;
+    task.encode = EncodeBatchRow;
+    task.decode = DecodeBatchRow;
     task.make_case = [&](std::size_t k) { return CandidateCase(*todo[k]); };
     task.evaluate = [&](std::size_t k, const Scenario& sc) {
       return FinishRow(*todo[k], evaluate(sc, *todo[k]));

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
@@ -104,6 +105,31 @@ BatchRow BatchRowFromJson(const json& j, const std::string& file) {
   }
   for (const auto& [key, member] : kTexts) row.*member = text(key);
   row.detail = need("result");
+  return row;
+}
+
+std::string EncodeBatchRow(const BatchRow& row) {
+  json j;
+  j["row"] = BatchRowJson(row);
+  json exact = json::array();  // raw doubles (NaN and infinities kept by CBOR), null if absent
+  for (const auto& [key, member] : kNumbers)
+    exact.push_back(row.*member ? json(*(row.*member)) : json());
+  j["exact"] = std::move(exact);
+  j["write_failure"] = row.write_failure;
+  const std::vector<std::uint8_t> bytes = json::to_cbor(j);
+  return std::string(bytes.begin(), bytes.end());
+}
+
+BatchRow DecodeBatchRow(const std::string& bytes) {
+  const json j = json::from_cbor(bytes);
+  BatchRow row = BatchRowFromJson(j.at("row"), "worker result");
+  const json& exact = j.at("exact");
+  std::size_t k = 0;
+  for (const auto& [key, member] : kNumbers) {
+    const json& v = exact.at(k++);
+    row.*member = v.is_null() ? std::nullopt : std::optional<double>(v.get<double>());
+  }
+  row.write_failure = j.at("write_failure").get<std::string>();
   return row;
 }
 

@@ -206,16 +206,66 @@ GainRow EvaluateCell(const Sweep& sw, std::size_t c, const Scenario& sc) {
   return r;
 }
 
+// The doubles, texts and flags of a row: the one list the worker processes' encoding
+// (EncodeGainRow, DecodeGainRow) writes and reads.
+constexpr double GainRow::*kRowNumbers[] = {&GainRow::k_a,
+                                            &GainRow::k_omega,
+                                            &GainRow::w_n_min,
+                                            &GainRow::w_n_max,
+                                            &GainRow::zeta_min,
+                                            &GainRow::zeta_max,
+                                            &GainRow::pred_displacement,
+                                            &GainRow::pred_dV_along,
+                                            &GainRow::pred_dV_cross,
+                                            &GainRow::margin_displacement,
+                                            &GainRow::margin_dV,
+                                            &GainRow::sim_displacement,
+                                            &GainRow::sim_dV_along,
+                                            &GainRow::sim_dV_cross};
+constexpr std::string GainRow::*kRowTexts[] = {&GainRow::error, &GainRow::verdict,
+                                               &GainRow::binding};
+constexpr bool GainRow::*kRowFlags[] = {&GainRow::ok, &GainRow::solvers_agree,
+                                        &GainRow::sim_within_bounds};
+
+// CBOR keeps every double exactly (NaN and infinities too) and every byte of the texts.
+std::string EncodeGainRow(const GainRow& r) {
+  json j;
+  j["index"] = r.index;
+  j["labels"] = r.labels;
+  for (const auto member : kRowNumbers) j["numbers"].push_back(r.*member);
+  for (const auto member : kRowTexts) j["texts"].push_back(r.*member);
+  for (const auto member : kRowFlags) j["flags"].push_back(r.*member);
+  const std::vector<std::uint8_t> bytes = json::to_cbor(j);
+  return std::string(bytes.begin(), bytes.end());
+}
+
+GainRow DecodeGainRow(const std::string& bytes) {
+  const json j = json::from_cbor(bytes);
+  GainRow r;
+  r.index = j.at("index").get<std::size_t>();
+  r.labels = j.at("labels").get<std::vector<std::string>>();
+  std::size_t k = 0;
+  for (const auto member : kRowNumbers) r.*member = j.at("numbers").at(k++).get<double>();
+  k = 0;
+  for (const auto member : kRowTexts) r.*member = j.at("texts").at(k++).get<std::string>();
+  k = 0;
+  for (const auto member : kRowFlags) r.*member = j.at("flags").at(k++).get<bool>();
+  return r;
+}
+
 }  // namespace
 
 std::vector<GainRow> RunGainTable(const Sweep& sw, int threads,
-                                  const std::function<void()>& on_done) {
+                                  const std::function<void()>& on_done, bool processes) {
   std::vector<GainRow> rows;
   rows.reserve(sw.cells());
   SweepTask<GainRow> task;
   task.count = sw.cells();
   task.base_dir = sw.base_dir;
   task.threads = threads;
+  task.processes = processes;
+  task.encode = EncodeGainRow;
+  task.decode = DecodeGainRow;
   task.make_case = [&](std::size_t c) { return CellCase(sw, c); };
   task.evaluate = [&](std::size_t c, const Scenario& sc) { return EvaluateCell(sw, c, sc); };
   task.error_row = [&](std::size_t c, const std::string& message) {

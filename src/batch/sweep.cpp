@@ -43,6 +43,8 @@ std::optional<std::string> EvaluateSweepCase(const std::function<SweepCase()>& m
   }
 }
 
+int WorkerCount(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+
 void RunParallel(std::size_t count, int threads, const std::function<void(std::size_t)>& work,
                  const std::function<void(std::size_t)>& finished,
                  const std::function<void(std::size_t)>& deliver) {
@@ -51,7 +53,7 @@ void RunParallel(std::size_t count, int threads, const std::function<void(std::s
   std::size_t next = 0;  // first case not yet delivered
   std::exception_ptr failure;
   std::atomic<bool> stop{false};
-  const int nt = threads > 0 ? threads : omp_get_max_threads();
+  const int nt = WorkerCount(threads);
   const auto n = static_cast<std::ptrdiff_t>(count);
   // Exceptions must not leave an OpenMP region: each iteration catches its own and records the
   // first; the others then skip their work.

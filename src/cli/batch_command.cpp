@@ -21,6 +21,7 @@ void SetupBatch(CLI::App& app, BatchOptions& opt) {
   app.add_option("--threads", opt.threads, "worker threads (0: one per core; at most 256)")
       ->check(IntegerIn(kThreadsRange))
       ->capture_default_str();
+  AddWorkersOption(app, opt.workers);
   app.add_option("--shard", opt.shard, "take candidates with index % N == I (0 <= I < N)")
       ->capture_default_str();
   app.add_flag("--resume", opt.resume, "continue DIR/results.jsonl, skipping the ids there");
@@ -37,6 +38,7 @@ int RunBatch(const BatchOptions& opt) {
   acsroute::BatchOptions bo;
   bo.out_dir = opt.out;
   bo.threads = opt.threads;
+  bo.processes = opt.workers == "process";
   bo.shard = ParseShard(opt.shard);
   bo.resume = opt.resume;
   bo.progress = ProgressBar::StderrIsTerminal();

@@ -62,6 +62,7 @@ struct BatchOptions {
   std::string base;
   std::string out = "batch-out";
   int threads = 0;
+  std::string workers = "process";  ///< --workers: "process" or "thread"
   std::string shard = "0/1";
   bool resume = false;
   bool reports = false;
@@ -79,6 +80,7 @@ namespace acsroute::cli {
 struct GainsOptions {
   std::string sweep, csv, md, json;
   int threads = 0;
+  std::string workers = "process";  ///< --workers: "process" or "thread"
 };
 void SetupGains(CLI::App& app, GainsOptions& opt);
 int RunGains(const GainsOptions& opt);

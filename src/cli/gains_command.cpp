@@ -15,6 +15,7 @@ void SetupGains(CLI::App& app, GainsOptions& opt) {
   app.add_option("--json", opt.json, "write the table as JSON");
   app.add_option("--threads", opt.threads, "worker threads (0: all cores; at most 256)")
       ->check(IntegerIn(kThreadsRange));
+  AddWorkersOption(app, opt.workers);
 }
 
 int RunGains(const GainsOptions& opt) {
@@ -23,7 +24,8 @@ int RunGains(const GainsOptions& opt) {
   {
     // done/total, rate, ETA on stderr when it is a terminal; quiet in logs and pipes.
     ProgressBar bar("gains", sw.cells(), ProgressBar::StderrIsTerminal());
-    rows = RunGainTable(sw, opt.threads, [&] { bar.Advance(); });
+    rows = RunGainTable(
+        sw, opt.threads, [&] { bar.Advance(); }, opt.workers == "process");
   }
   if (!opt.csv.empty()) WriteFileAtomic(opt.csv, GainTableCsv(sw, rows));
   if (!opt.md.empty()) WriteFileAtomic(opt.md, GainTableMarkdown(sw, rows));

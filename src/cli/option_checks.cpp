@@ -56,4 +56,13 @@ CLI::Validator IntegerIn(const Range& range) {
       expected);
 }
 
+void AddWorkersOption(CLI::App& app, std::string& workers) {
+  app.add_option("--workers", workers,
+                 "run the --threads workers as forked processes (each with its own solver "
+                 "state, so Ipopt solves run in parallel) or as threads of this process (Ipopt "
+                 "3.11 is not thread-safe: its solves then take turns)")
+      ->check(CLI::IsMember({"process", "thread"}))
+      ->capture_default_str();
+}
+
 }  // namespace acsroute::cli

@@ -18,6 +18,10 @@ namespace acsroute::cli {
 /// are not exhausted, which is what crashed `--threads 1000000` inside libgomp.
 inline constexpr Range kThreadsRange = Range::Closed(0, 256);
 
+/// Adds --workers process|thread (default process) for the parallel sweeps (batch, gains):
+/// forked worker processes run the gain design in parallel, threads take turns in Ipopt.
+void AddWorkersOption(CLI::App& app, std::string& workers);
+
 /// A validator admitting a finite number in `range` (never nan or inf, no trailing text);
 /// `unit` (e.g. "s") follows the range in the message. The whole text must be the number.
 CLI::Validator NumberIn(const Range& range, const std::string& unit = "");

@@ -53,6 +53,27 @@ Geodetic CartesianToGeodetic(const Ellipsoid& ell, const Eigen::Vector3d& p) {
   return g;
 }
 
+double GeodeticHeight(const Ellipsoid& ell, const Eigen::Vector3d& p) {
+  // Vermeille (2002), eqs. for p, q, r, s, t, u, v, w, k, D and h, in its notation.
+  const double a2 = ell.a * ell.a, e2 = ell.e2(), e4 = e2 * e2;
+  const double rxy2 = p.x() * p.x() + p.y() * p.y(), z2 = p.z() * p.z();
+  const double P = rxy2 / a2;
+  const double Q = (1.0 - e2) * z2 / a2;
+  const double R = (P + Q - e4) / 6.0;
+  // The closed form holds outside the evolute of the meridian ellipse, which lies within
+  // a e^2 (~43 km) of the centre; within a tenth of a (~640 km), far from any satellite, the
+  // iteration is used instead, so the branch is never near the evolute.
+  if (!(rxy2 + z2 > 0.01 * a2)) return CartesianToGeodetic(ell, p).h;
+  const double S = e4 * P * Q / (4.0 * R * R * R);
+  const double T = std::cbrt(1.0 + S + std::sqrt(S * (2.0 + S)));
+  const double U = R * (1.0 + T + 1.0 / T);
+  const double V = std::sqrt(U * U + e4 * Q);
+  const double W = e2 * (U + V - Q) / (2.0 * V);
+  const double K = std::sqrt(U + V + W * W) - W;
+  const double D = K * std::sqrt(rxy2) / (K + e2);
+  return (K + e2 - 1.0) / K * std::sqrt(D * D + z2);
+}
+
 Eigen::Vector3d SurfaceNormal(const Ellipsoid& ell, const Eigen::Vector3d& p) {
   const double a2 = ell.a * ell.a, b2 = ell.b() * ell.b();
   return Eigen::Vector3d(p.x() / a2, p.y() / a2, p.z() / b2).normalized();

@@ -9,9 +9,11 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string>
@@ -230,28 +232,31 @@ TEST(BatchRun, ResumeAfterAKilledRunRecomputesOnlyTheTruncatedAndMissingCandidat
   EXPECT_EQ(first.errors, 1u);
 }
 
-TEST(BatchRun, ResultsAreIdenticalForOneAndTwoThreads) {
+TEST(BatchRun, ResultsAreIdenticalForOneAndTwoThreadsAndTwoProcesses) {
   // The full pipeline: screen, gain design (NLopt + Ipopt), closed-loop confirmation.
   const RouteSet set = ParseRouteSet(kShortSet, "r.jsonl", Base());
   PipelineOptions po;
   po.force_tune = true;
   const CandidateEvaluator evaluate = PipelineEvaluator(po);
   TempDir d("batch_threads");
-  std::array<std::string, 2> summary;
-  std::array<std::set<std::string>, 2> results;
-  for (int t = 1; t <= 2; ++t) {
+  std::array<std::string, 3> summary;
+  std::array<std::set<std::string>, 3> results;
+  for (int k = 0; k < 3; ++k) {
     BatchOptions o;
-    o.out_dir = d.path / std::to_string(t);
-    o.threads = t;
+    o.out_dir = d.path / std::to_string(k);
+    o.threads = k == 0 ? 1 : 2;
+    o.processes = k == 2;  // the rows come back from worker processes as CBOR
     const BatchOutcome r = RunBatch(set, kSrc, evaluate, o);
     EXPECT_EQ(r.feasible, 2u);
     EXPECT_EQ(r.errors, 1u);
-    summary[t - 1] = ReadText(o.out_dir / "summary.csv");
+    summary[k] = ReadText(o.out_dir / "summary.csv");
     const std::vector<std::string> lines = Lines(ReadText(o.out_dir / "results.jsonl"));
-    results[t - 1] = std::set<std::string>(lines.begin(), lines.end());
+    results[k] = std::set<std::string>(lines.begin(), lines.end());
   }
   EXPECT_EQ(summary[0], summary[1]);
+  EXPECT_EQ(summary[0], summary[2]);
   EXPECT_EQ(results[0], results[1]);  // line order may differ, content per id may not
+  EXPECT_EQ(results[0], results[2]);
   EXPECT_EQ(results[0].size(), 5u);
   EXPECT_EQ(summary[0].find("time_s"), std::string::npos);
   for (const std::string& line : results[0]) {
@@ -303,6 +308,37 @@ TEST(BatchRow, JsonRoundTripsAndTimingsAreStripped) {
   const BatchRow back = BatchRowFromJson(BatchRowJson(r), "f");
   EXPECT_EQ(BatchRowJson(back), BatchRowJson(r));
   EXPECT_THROW(BatchRowFromJson(json::parse(R"({"id": "x"})"), "f"), InputError);
+}
+
+TEST(BatchRow, WorkerEncodingKeepsEveryFieldExactlyEvenNonFiniteNumbersAndRawBytes) {
+  BatchRow r;
+  r.id = "x";
+  r.index = 7;
+  r.ok = false;
+  r.verdict = "error";
+  r.error = std::string("bad byte \xff in a message");  // not UTF-8: kept as it is
+  r.reasons = {"a", "b"};
+  r.min_hard_margin = std::numeric_limits<double>::infinity();
+  r.k_a = 0.1 + 0.2;  // 0.30000000000000004: every bit must survive
+  r.max_displacement = std::nan("");
+  r.saturated_fraction = -std::numeric_limits<double>::infinity();
+  r.detail = json::parse(R"({"a": [1, 2.5, null]})");
+  r.write_failure = "out/reports/x.html: No space left on device";
+  const BatchRow back = DecodeBatchRow(EncodeBatchRow(r));
+  EXPECT_EQ(back.id, r.id);
+  EXPECT_EQ(back.index, r.index);
+  EXPECT_EQ(back.ok, r.ok);
+  EXPECT_EQ(back.error, r.error);
+  EXPECT_EQ(back.reasons, r.reasons);
+  EXPECT_EQ(back.min_hard_margin, r.min_hard_margin);
+  EXPECT_EQ(back.k_a, r.k_a);
+  ASSERT_TRUE(back.max_displacement.has_value());
+  EXPECT_TRUE(std::isnan(*back.max_displacement));
+  EXPECT_EQ(back.saturated_fraction, r.saturated_fraction);
+  EXPECT_FALSE(back.k_omega.has_value());
+  EXPECT_EQ(back.detail, r.detail);
+  EXPECT_EQ(back.write_failure, r.write_failure);
+  EXPECT_THROW(DecodeBatchRow("not cbor"), std::exception);
 }
 
 TEST(Progress, FormatShowsDoneTotalRateAndEta) {

@@ -62,11 +62,15 @@ TEST(GainTable, CellsAreTheProductInOrderWithTheirPatches) {
   std::filesystem::remove(p);
 }
 
-TEST(GainTable, ResultsDoNotDependOnTheThreadCount) {
+TEST(GainTable, ResultsDoNotDependOnTheThreadCountOrOnWorkerProcesses) {
   const auto p = WriteSweep("b.json", SmallSweep());
   const Sweep sw = LoadSweep(p);
   const auto one = RunGainTable(sw, 1), two = RunGainTable(sw, 2);
+  const auto processes = RunGainTable(sw, 2, {}, true);
   EXPECT_EQ(GainTableCsv(sw, one), GainTableCsv(sw, two));
+  // The CSV writes every double in shortest round-trip form: equal text is equal bits.
+  EXPECT_EQ(GainTableCsv(sw, one), GainTableCsv(sw, processes));
+  EXPECT_EQ(GainTableJson(sw, one), GainTableJson(sw, processes));
   std::filesystem::remove(p);
 }
 

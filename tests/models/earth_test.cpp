@@ -246,6 +246,33 @@ TEST(EarthGeodetic, RoundTripResolvesLatitudeWithinMillimetresOfThePole) {
   }
 }
 
+TEST(EarthGeodetic, ClosedFormHeightEqualsTheIterationsAndTheForwardTransforms) {
+  // GeodeticHeight (Vermeille 2002) against the forward transform and against Bowring's
+  // iteration. Both are exact up to rounding: the forward transform rounds p to ~1 ulp of
+  // |p| (<= 4e6 * 2.2e-16 ~ 1e-8 m at 42 000 km), and the closed form loses at most a few
+  // ulp of a in K + e^2 - 1 (a = 6.4e6 m: ~1e-9 m per ulp). 1e-7 m covers both with margin; a
+  // wrong formula (e.g. the spherical h = |p| - a) is off by kilometres.
+  for (const Ellipsoid& ell : BothEllipsoids()) {
+    for (int ilat = -24; ilat <= 24; ++ilat) {
+      const double lat = ilat * 3.75 * kRadPerDeg;
+      for (double lon : {-2.9, -1.0, 0.1, 1.7}) {
+        for (double h : {-1000.0, 0.0, 1.0, 400e3, 700e3, 2.0e6, 20.2e6, 36.0e6}) {
+          const Eigen::Vector3d p = GeodeticToCartesian(ell, {lat, lon, h});
+          EXPECT_NEAR(GeodeticHeight(ell, p), h, 1e-7) << "lat " << lat << " h " << h;
+          EXPECT_NEAR(GeodeticHeight(ell, p), CartesianToGeodetic(ell, p).h, 1e-7);
+        }
+      }
+    }
+    // On the polar axis and in the equatorial plane.
+    EXPECT_NEAR(GeodeticHeight(ell, {0, 0, ell.b() + 500e3}), 500e3, 1e-7);
+    EXPECT_NEAR(GeodeticHeight(ell, {0, 0, -ell.b() - 500e3}), 500e3, 1e-7);
+    EXPECT_NEAR(GeodeticHeight(ell, {ell.a + 500e3, 0, 0}), 500e3, 1e-7);
+    // Near the centre the iteration answers (the closed form's evolute is there).
+    const Eigen::Vector3d inner(1e4, 2e4, 3e4);
+    EXPECT_EQ(GeodeticHeight(ell, inner), CartesianToGeodetic(ell, inner).h);
+  }
+}
+
 TEST(EarthGeodetic, SurfaceNormalIsTheGeodeticUpDirection) {
   for (const Ellipsoid& ell : BothEllipsoids()) {
     for (int ilat = -12; ilat <= 12; ++ilat) {

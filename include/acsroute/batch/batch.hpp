@@ -112,6 +112,15 @@ nlohmann::json BatchRowJson(const BatchRow& row);
 /// The inverse, for --resume. Throws InputError(file, "", ...) naming the missing/bad key.
 BatchRow BatchRowFromJson(const nlohmann::json& j, const std::string& file);
 
+/// The row as bytes for the sweep's worker processes (SweepTask::encode): CBOR (RFC 8949,
+/// nlohmann::json::to_cbor) of BatchRowJson plus the exact numbers (non-finite ones too) and
+/// write_failure, so that DecodeBatchRow gives back the row field for field, byte for byte in
+/// its texts (CBOR does not require valid UTF-8 of nlohmann's reader). Not a file format.
+std::string EncodeBatchRow(const BatchRow& row);
+/// The inverse of EncodeBatchRow. Throws (nlohmann::json::exception, InputError) if the bytes
+/// are not one.
+BatchRow DecodeBatchRow(const std::string& bytes);
+
 /// Removes wall-clock timings (keys "time_s", "wall_time_s" and keys starting "timing_") at any
 /// depth, so results.jsonl is identical between runs.
 void StripTimings(nlohmann::json& j);
@@ -218,6 +227,9 @@ class ResultsFile {
 struct BatchOptions {
   std::filesystem::path out_dir = "batch-out";  ///< created if missing
   int threads = 0;                              ///< 0: OpenMP's default (OMP_NUM_THREADS / cores)
+  /// Workers as forked processes rather than threads (SweepTask::processes): the gain design
+  /// then runs in parallel too. The results are the same either way.
+  bool processes = false;
   Shard shard;
   bool resume = false;    ///< continue DIR/results.jsonl, skipping the ids already there
   bool progress = false;  ///< draw a progress bar on stderr

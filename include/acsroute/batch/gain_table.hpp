@@ -70,8 +70,11 @@ struct GainRow {
 /// (confirmation per Sweep::confirm). Rows are in cell order and do not depend on the thread
 /// count; a failing cell is an error row (ok false, `error` naming the cell). `on_done` is called
 /// after each cell, one call at a time (for progress).
+/// `processes`: the workers as forked processes (SweepTask::processes), which run the gain
+/// design in parallel; the rows are the same.
 std::vector<GainRow> RunGainTable(const Sweep& sweep, int threads = 0,
-                                  const std::function<void()>& on_done = {});
+                                  const std::function<void()>& on_done = {},
+                                  bool processes = false);
 
 /// The table as CSV (csv.hpp dialect: numbers in shortest round-trip form, empty where not
 /// applicable): header "cell", the axis names, then the columns of docs/gains.md with units in

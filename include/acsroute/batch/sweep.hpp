@@ -5,7 +5,8 @@
 /// independently, in parallel with OpenMP, one row each. A case that fails (its document, its
 /// scenario, its evaluation) becomes an error row with the message and the others go on.
 /// Results do not depend on the thread count: cases share nothing mutable (Ipopt's solver, the
-/// one shared resource, serialises itself, analysis/tuning_ipopt.cpp). docs/batch.md,
+/// one shared resource, serialises itself, analysis/tuning_ipopt.cpp). The workers may be
+/// forked processes instead (SweepTask::processes), which run Ipopt in parallel too. docs/batch.md,
 /// docs/gains.md. Layer: batch.
 
 #include <cstddef>
@@ -60,6 +61,20 @@ struct SweepTask {
   /// Receives the rows in input order (case 0, 1, ...), one call at a time, each as soon as it
   /// and every case before it have finished. May throw, as on_finished.
   std::function<void(std::size_t index, Row&& row)> deliver;
+
+  /// Run the workers as forked processes instead of threads (when there are 2 or more workers
+  /// and cases; needs encode and decode). Each worker process owns its solver state, so the gain
+  /// design runs in parallel (Debian's Ipopt 3.11 is not thread-safe: in threads its solves take
+  /// turns). A worker that dies (a crash, the OOM killer) turns its case into an error row
+  /// (error_row, "the worker process computing this case was killed by signal 9 ...") and a new
+  /// worker takes over. make_case, evaluate and error_row then run in the workers, on_finished
+  /// and deliver in the calling process. The caller must not have other threads that hold locks
+  /// the workers need (fork copies only the calling thread).
+  bool processes = false;
+  /// The row as text, in a worker process, and back in the calling process: decode(encode(r))
+  /// must equal r in every field the callbacks use (non-finite numbers included).
+  std::function<std::string(const Row&)> encode;
+  std::function<Row(const std::string&)> decode;
 };
 
 namespace detail {
@@ -79,6 +94,20 @@ void RunParallel(std::size_t count, int threads, const std::function<void(std::s
                  const std::function<void(std::size_t)>& finished,
                  const std::function<void(std::size_t)>& deliver);
 
+/// The number of workers for `threads`: threads itself if > 0, else OpenMP's default
+/// (OMP_NUM_THREADS, else one per core).
+int WorkerCount(int threads);
+/// RunParallel with forked worker processes (SweepTask::processes): work(i) runs in a worker and
+/// returns the case's text, then in the calling process `finished(i, text)` (or, when the worker
+/// died with case i in flight, `lost(i, message)`) and deliver, as in RunParallel, one call at a
+/// time. Cases are handed out one at a time (dynamic schedule). The first exception of a
+/// callback (or of work, sent back as its message) stops new work and is rethrown once every
+/// worker has finished its case and exited.
+void RunInProcesses(std::size_t count, int workers,
+                    const std::function<std::string(std::size_t)>& work,
+                    const std::function<void(std::size_t, std::string&&)>& finished,
+                    const std::function<void(std::size_t, const std::string&)>& lost,
+                    const std::function<void(std::size_t)>& deliver);
 }  // namespace detail
 
 /// Runs every case of `task` (see SweepTask for what is called where). Rows reach `deliver` in
@@ -87,22 +116,37 @@ void RunParallel(std::size_t count, int threads, const std::function<void(std::s
 template <class Row>
 void RunSweep(const SweepTask<Row>& task) {
   std::vector<std::optional<Row>> rows(task.count);
+  const auto compute = [&](std::size_t i) -> Row {
+    std::optional<Row> row;
+    const std::optional<std::string> error =
+        detail::EvaluateSweepCase([&] { return task.make_case(i); }, task.base_dir,
+                                  [&](const Scenario& sc) { row = task.evaluate(i, sc); });
+    return error ? task.error_row(i, *error) : std::move(*row);
+  };
+  const auto finished = [&](std::size_t i) {
+    if (task.on_finished) task.on_finished(i, *rows[i]);
+  };
+  const auto deliver = [&](std::size_t i) {
+    task.deliver(i, std::move(*rows[i]));
+    rows[i].reset();  // delivered: its memory is the caller's now
+  };
+  const int workers = detail::WorkerCount(task.threads);
+  if (task.processes && task.encode && task.decode && workers > 1 && task.count > 1) {
+    detail::RunInProcesses(
+        task.count, workers, [&](std::size_t i) { return task.encode(compute(i)); },
+        [&](std::size_t i, std::string&& text) {
+          rows[i] = task.decode(text);
+          finished(i);
+        },
+        [&](std::size_t i, const std::string& message) {
+          rows[i] = task.error_row(i, message);
+          finished(i);
+        },
+        deliver);
+    return;
+  }
   detail::RunParallel(
-      task.count, task.threads,
-      [&](std::size_t i) {
-        std::optional<Row> row;
-        const std::optional<std::string> error =
-            detail::EvaluateSweepCase([&] { return task.make_case(i); }, task.base_dir,
-                                      [&](const Scenario& sc) { row = task.evaluate(i, sc); });
-        rows[i] = error ? task.error_row(i, *error) : std::move(*row);
-      },
-      [&](std::size_t i) {
-        if (task.on_finished) task.on_finished(i, *rows[i]);
-      },
-      [&](std::size_t i) {
-        task.deliver(i, std::move(*rows[i]));
-        rows[i].reset();  // delivered: its memory is the caller's now
-      });
+      task.count, workers, [&](std::size_t i) { rows[i] = compute(i); }, finished, deliver);
 }
 
 }  // namespace acsroute

@@ -64,6 +64,15 @@ Eigen::Vector3d GeodeticToCartesian(const Ellipsoid& ell, const Geodetic& g);
 /// Earth's centre region out to geostationary distance (Bowring's iteration, converged).
 Geodetic CartesianToGeodetic(const Ellipsoid& ell, const Eigen::Vector3d& p_EoX_E);
 
+/// Geodetic height [m] of a point p_EoX_E [m] above the ellipsoid, in closed form (Vermeille,
+/// "Direct transformation from geocentric coordinates to geodetic coordinates", J. Geodesy 76,
+/// 2002, 451-454): square and cube roots only, no trigonometry and no iteration, about ten times
+/// cheaper than CartesianToGeodetic, for the air density at every integrator stage. Agrees with
+/// CartesianToGeodetic(...).h to rounding (~1e-8 m). Vermeille's form holds outside the evolute
+/// of the meridian ellipse (within a e^2, ~43 km, of the centre); within a / 10 of the centre
+/// (not a satellite's place) this returns CartesianToGeodetic(...).h instead.
+double GeodeticHeight(const Ellipsoid& ell, const Eigen::Vector3d& p_EoX_E);
+
 /// Surface point at geodetic latitude/longitude as a series: given lat(x), lon(x) as jets in
 /// some variable x, returns p_EoX_E(x) on the ellipsoid (h = 0) with its derivatives in x.
 template <int N>
