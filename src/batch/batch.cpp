@@ -150,6 +150,21 @@ BatchRow EvaluateCandidate(const BatchCandidate& candidate, const std::filesyste
   return error ? ErrorRow(candidate, *error) : FinishRow(candidate, std::move(row));
 }
 
+void TallyBatchOutcome(BatchOutcome& outcome) {
+  SortBatchRows(outcome.rows);
+  outcome.feasible = outcome.infeasible = outcome.geometry = outcome.errors = 0;
+  for (const BatchRow& r : outcome.rows) {
+    if (!r.ok)
+      ++outcome.errors;
+    else if (r.verdict == "feasible")
+      ++outcome.feasible;
+    else if (r.verdict == "geometry")
+      ++outcome.geometry;
+    else
+      ++outcome.infeasible;
+  }
+}
+
 OutputDirectoryLock LockBatchOutput(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -222,17 +237,7 @@ BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir
   // Every line on the disk before the summary says the run is complete.
   results.Sync();
 
-  SortBatchRows(outcome.rows);
-  for (const BatchRow& r : outcome.rows) {
-    if (!r.ok)
-      ++outcome.errors;
-    else if (r.verdict == "feasible")
-      ++outcome.feasible;
-    else if (r.verdict == "geometry")
-      ++outcome.geometry;
-    else
-      ++outcome.infeasible;
-  }
+  TallyBatchOutcome(outcome);
   WriteFileAtomic(dir / "summary.csv", BatchSummaryCsv(outcome.rows));
   return outcome;
 }

@@ -154,6 +154,75 @@ bool Blank(std::string_view line) { return line.find_first_not_of(" \t\r") == li
 
 }  // namespace
 
+ResultsText ParseResultsText(const std::string& text, const std::string& name) {
+  ResultsText out;
+  // Complete lines: [begin, end) without the newline. What follows the last newline is a torn
+  // tail.
+  struct Line {
+    std::size_t begin, end, number;
+  };
+  std::vector<Line> lines;
+  std::size_t pos = 0, number = 1;
+  for (std::size_t nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1, ++number)
+    lines.push_back({pos, nl, number});
+  out.keep = pos;  // up to the last complete line
+  if (pos < text.size())
+    out.notes.push_back(fmt::format(
+        "{}: dropped an incomplete last line (line {}: {} bytes without a newline, left by an "
+        "interrupted run)",
+        name, number, text.size() - pos));
+  // The last non-blank complete line may be a torn write glued to a later one, or cut by a
+  // power cut at a newline inside a string: dropped if it does not read. Any earlier bad line
+  // is not a torn tail and stops the run.
+  std::size_t last = lines.size();
+  while (last > 0 && Blank(std::string_view(text).substr(
+                         lines[last - 1].begin, lines[last - 1].end - lines[last - 1].begin)))
+    --last;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const Line& l = lines[i];
+    std::string line = text.substr(l.begin, l.end - l.begin);
+    if (Blank(line)) continue;
+    const std::string where = fmt::format("{}:line {}", name, l.number);
+    if (i + 1 < last) {
+      BatchRow row = BatchRowFromJson(ParseJsonText(line, where), where);
+      out.lines.push_back({l.number, std::move(line), std::move(row)});
+      continue;
+    }
+    try {
+      BatchRow row = BatchRowFromJson(ParseJsonText(line, where), where);
+      out.lines.push_back({l.number, std::move(line), std::move(row)});
+    } catch (const std::exception& e) {
+      std::string reason = e.what();
+      if (reason.rfind(where + ": ", 0) == 0) reason.erase(0, where.size() + 2);
+      out.notes.push_back(fmt::format(
+          "{}: dropped the last line, which does not read as a result ({})", where, reason));
+      out.keep = l.begin;
+      break;
+    }
+  }
+  return out;
+}
+
+ResultsText ReadResultsFile(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  // O_NONBLOCK: a FIFO there must not block the open; the read below is refused for it anyway.
+  const int fd = Retry([&] { return ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK); });
+  if (fd < 0)
+    throw InputError::Detail(name, "", fmt::format("cannot open file: {}", std::strerror(errno)));
+  std::string text;
+  try {
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
+      throw InputError::Detail(name, "", "cannot open file: not a regular file");
+    text = ReadAll(fd, name);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+  return ParseResultsText(text, name);
+}
+
 ResultsFile::ResultsFile(std::filesystem::path path, bool resume,
                          const std::function<void(const std::string&)>& notice)
     : path_(std::move(path)) {
@@ -175,57 +244,13 @@ ResultsFile::ResultsFile(std::filesystem::path path, bool resume,
     if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode))
       throw InputError::Detail(name, "", "cannot open file for writing: not a regular file");
     const std::string text = ReadAll(fd_, name);
-    // Complete lines: [begin, end) without the newline. What follows the last newline is a
-    // torn tail.
-    struct Line {
-      std::size_t begin, end, number;
-    };
-    std::vector<Line> lines;
-    std::size_t pos = 0, number = 1;
-    for (std::size_t nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1, ++number)
-      lines.push_back({pos, nl, number});
-    std::size_t keep = pos;  // bytes kept: up to the last complete line
-    // Reported once the repair is done: a bad line further up stops the run with the file as
-    // it was.
-    std::vector<std::string> notes;
-    if (pos < text.size())
-      notes.push_back(fmt::format(
-          "{}: dropped an incomplete last line (line {}: {} bytes without a newline, left by an "
-          "interrupted run); its candidate is computed again",
-          name, number, text.size() - pos));
-    // The last non-blank complete line may be a torn write glued to a later one, or cut by a
-    // power cut at a newline inside a string: dropped if it does not read. Any earlier bad line
-    // is not a torn tail and stops the run.
-    std::size_t last = lines.size();
-    while (last > 0 && Blank(std::string_view(text).substr(
-                           lines[last - 1].begin, lines[last - 1].end - lines[last - 1].begin)))
-      --last;
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-      const Line& l = lines[i];
-      const std::string line = text.substr(l.begin, l.end - l.begin);
-      if (Blank(line)) continue;
-      const std::string where = fmt::format("{}:line {}", name, l.number);
-      if (i + 1 < last) {
-        BatchRow row = BatchRowFromJson(ParseJsonText(line, where), where);
-        rows_.emplace(row.id, std::move(row));
-        ++lines_;
-        continue;
-      }
-      try {
-        BatchRow row = BatchRowFromJson(ParseJsonText(line, where), where);
-        rows_.emplace(row.id, std::move(row));
-        ++lines_;
-      } catch (const std::exception& e) {
-        std::string reason = e.what();
-        if (reason.rfind(where + ": ", 0) == 0) reason.erase(0, where.size() + 2);
-        notes.push_back(fmt::format(
-            "{}: dropped the last line, which does not read as a result ({}); its candidate is "
-            "computed again",
-            where, reason));
-        keep = l.begin;
-        break;
-      }
-    }
+    // The notes are reported once the repair is done: a bad line further up has stopped the
+    // run (thrown) with the file as it was.
+    ResultsText read = ParseResultsText(text, name);
+    for (ResultsLine& l : read.lines) rows_.emplace(l.row.id, std::move(l.row));
+    lines_ = read.lines.size();
+    const std::size_t keep = read.keep;
+    const std::vector<std::string>& notes = read.notes;
     if (keep < text.size()) {
       if (Retry([&] { return ::ftruncate(fd_, static_cast<off_t>(keep)); }) != 0 ||
           (Retry([&] { return ::fdatasync(fd_); }) != 0 && errno != EINVAL))
@@ -233,7 +258,7 @@ ResultsFile::ResultsFile(std::filesystem::path path, bool resume,
             name, "", fmt::format("cannot cut off the torn last line: {}", std::strerror(errno)));
     }
     if (notice)
-      for (const std::string& note : notes) notice(note);
+      for (const std::string& note : notes) notice(note + "; its candidate is computed again");
     good_length_ = synced_length_ = static_cast<long long>(keep);
     synced_lines_ = lines_;
     last_sync_ = std::chrono::steady_clock::now();

@@ -160,6 +160,35 @@ void SortBatchRows(std::vector<BatchRow>& rows);
 /// quoted (RFC 4180), numbers in shortest round-trip form.
 std::string BatchSummaryCsv(const std::vector<BatchRow>& rows);
 
+/// One line of a results.jsonl read back (ParseResultsText).
+struct ResultsLine {
+  std::size_t number = 0;  ///< 1-based line number in the file
+  std::string text;        ///< the line as written, without its newline
+  BatchRow row;            ///< the line read (BatchRowFromJson)
+};
+
+/// A results.jsonl text read back: its result lines and what is cut off as a torn tail.
+struct ResultsText {
+  std::vector<ResultsLine> lines;  ///< every line that reads as a result, in file order
+  /// Bytes of the text that stay: up to the last complete line, less a torn last line.
+  std::size_t keep = 0;
+  /// What the torn tail held, one clause each ("PATH: dropped an incomplete last line (line 6:
+  /// 120 bytes without a newline, left by an interrupted run)"; the caller adds what follows
+  /// for the candidate). Empty when the text ends at a complete line that reads.
+  std::vector<std::string> notes;
+};
+
+/// Reads a results.jsonl text as --resume does (`name` names the file in messages): blank lines
+/// are skipped, an incomplete last line (no newline) and a last line that does not read as a
+/// result are a torn tail (left out of `lines`, noted in `notes`); any other line that does not
+/// read throws InputError naming "NAME:line N". Repeated ids are kept: the caller decides.
+ResultsText ParseResultsText(const std::string& text, const std::string& name);
+
+/// Reads the results.jsonl at `path` read-only (the file is left as it is, a torn tail
+/// included) and parses it (ParseResultsText). Throws InputError "PATH: cannot open file:
+/// REASON" (missing, not a regular file, no permission) or as ParseResultsText.
+ResultsText ReadResultsFile(const std::filesystem::path& path);
+
 /// DIR/results.jsonl as RunBatch writes it: append-only, one complete line per candidate,
 /// ending at its last complete line after any failure (docs/outputs-safety.md). Open it only
 /// under the output directory's lock (OutputDirectoryLock): it assumes a single writer.
@@ -236,6 +265,10 @@ struct BatchOutcome {
   std::size_t resumed = 0;     ///< taken from an existing results.jsonl
   std::size_t feasible = 0, infeasible = 0, geometry = 0, errors = 0;
 };
+
+/// Sorts outcome.rows (SortBatchRows) and counts them by verdict into outcome.feasible,
+/// infeasible, geometry and errors (an error row counts as an error whatever its verdict).
+void TallyBatchOutcome(BatchOutcome& outcome);
 
 /// Creates the batch output directory `dir` if missing and locks it (OutputDirectoryLock).
 /// Throws InputError "DIR: cannot create the output directory", else as OutputDirectoryLock.
