@@ -34,10 +34,13 @@ ReportDocument BuildBatchReport(const BatchOutcome& o, const BatchReportInfo& in
       "geometry failures, {} errors.",
       o.rows.size(), o.feasible, marginal, FormatNumber(100 * kMarginalMargin), o.infeasible,
       o.geometry, o.errors);
-  // The batch ran: errors are red, anything short of comfortably feasible amber.
+  if (o.missing > 0)
+    doc.verdict +=
+        fmt::format(" {} candidates of the set are missing (a partial merge).", o.missing);
+  // The batch ran: errors are red, anything short of comfortably feasible (or complete) amber.
   if (o.errors > 0)
     doc.verdict_status = ReportStatus::kFail;
-  else if (o.infeasible + o.geometry + marginal > 0)
+  else if (o.infeasible + o.geometry + marginal + o.missing > 0)
     doc.verdict_status = ReportStatus::kWarn;
   else
     doc.verdict_status = o.rows.empty() ? ReportStatus::kNone : ReportStatus::kOk;
@@ -47,13 +50,22 @@ ReportDocument BuildBatchReport(const BatchOutcome& o, const BatchReportInfo& in
   kv.items = {{"route set", info.routes},
               {"base scenario", info.base.empty() ? "none (full scenarios)" : info.base},
               {"shard", fmt::format("{}/{}", info.shard.index, info.shard.count)},
-              {"candidates", std::to_string(o.rows.size())},
-              {"computed in this run", std::to_string(o.computed)},
-              {"taken from results.jsonl (--resume)", std::to_string(o.resumed)},
-              {"feasible", std::to_string(o.feasible)},
-              {"infeasible", std::to_string(o.infeasible)},
-              {"geometry failures", std::to_string(o.geometry)},
-              {"errors", std::to_string(o.errors)}};
+              {"candidates", std::to_string(o.rows.size())}};
+  if (o.merged_from.empty()) {
+    kv.items.push_back({"computed in this run", std::to_string(o.computed)});
+    kv.items.push_back({"taken from results.jsonl (--resume)", std::to_string(o.resumed)});
+  } else {
+    std::string dirs;
+    for (const std::string& d : o.merged_from) dirs += (dirs.empty() ? "" : ", ") + d;
+    kv.items.push_back(
+        {"merged from", fmt::format("{} shard directories: {}", o.merged_from.size(), dirs)});
+    if (o.missing > 0)
+      kv.items.push_back({"missing (in no shard directory)", std::to_string(o.missing)});
+  }
+  kv.items.insert(kv.items.end(), {{"feasible", std::to_string(o.feasible)},
+                                   {"infeasible", std::to_string(o.infeasible)},
+                                   {"geometry failures", std::to_string(o.geometry)},
+                                   {"errors", std::to_string(o.errors)}});
   summary.blocks.emplace_back(std::move(kv));
   summary.blocks.emplace_back(ReportParagraph{
       "Margins are those of the feasibility screen's hard checks (docs/feasibility.md): limit / "

@@ -263,6 +263,12 @@ struct BatchOutcome {
   std::vector<BatchRow> rows;  ///< every selected candidate (resumed + computed), sorted
   std::size_t computed = 0;    ///< evaluated in this run
   std::size_t resumed = 0;     ///< taken from an existing results.jsonl
+  /// A merge (merge.hpp: MergeBatchShards) instead of a run: the shard directories the rows
+  /// were joined from (as given), which the batch report names in place of the computed and
+  /// resumed counts, and the number of candidates of the set none of them held. Empty and 0
+  /// for a batch run.
+  std::vector<std::string> merged_from;
+  std::size_t missing = 0;
   std::size_t feasible = 0, infeasible = 0, geometry = 0, errors = 0;
 };
 
