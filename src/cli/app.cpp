@@ -42,6 +42,9 @@ void BuildApp(CLI::App& app, CliState& state) {
              state.gains);
   SetupBatch(*app.add_subcommand("batch", "check, tune and confirm a set of candidate routes"),
              state.batch);
+  SetupMerge(
+      *app.add_subcommand("merge", "join the outputs of batch --shard runs into those of one run"),
+      state.merge);
 }
 
 int ReportParseError(CLI::App& app, const CLI::ParseError& e) {
@@ -83,6 +86,7 @@ int Dispatch(const CLI::App& app, const CliState& state) {
   if (app.got_subcommand("gains")) return RunGains(state.gains);
   if (app.got_subcommand("run")) return RunRun(state.run);
   if (app.got_subcommand("batch")) return RunBatch(state.batch);
+  if (app.got_subcommand("merge")) return RunMerge(state.merge);
   return kBadInput;
 }
 

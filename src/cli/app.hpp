@@ -18,6 +18,7 @@ struct CliState {
   RunOptions run;
   GainsOptions gains;
   BatchOptions batch;
+  MergeOptions merge;
 };
 
 /// Declares acsroute's subcommands and options on `app`, bound to the members of `state`

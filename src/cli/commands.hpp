@@ -72,6 +72,16 @@ struct BatchOptions {
 void SetupBatch(CLI::App& app, BatchOptions& opt);
 int RunBatch(const BatchOptions& opt);
 
+struct MergeOptions {
+  std::string routes;
+  std::string base;
+  std::string out;
+  std::vector<std::string> shard_dirs;
+  bool allow_partial = false;
+};
+void SetupMerge(CLI::App& app, MergeOptions& opt);
+int RunMerge(const MergeOptions& opt);
+
 }  // namespace acsroute::cli
 
 namespace acsroute::cli {
