@@ -23,6 +23,9 @@ packages=(
   # Report tests: headless rendering of the HTML report (large, ~100 MB with its libraries) and
   # an independent XML parser (xmllint). The tests skip with a message when these are absent.
   chromium libxml2-utils
+  # The Slurm test (scripts/slurm-test.sh): a single-node cluster (slurmctld, slurmd) runs the
+  # example batch as a job array; munge authenticates its daemons and clients.
+  slurm-wlm munge
 )
 if [ "${1:-}" = "--list" ]; then  # the package list, one per line (tests/deps uses it)
   printf '%s\n' "${packages[@]}"

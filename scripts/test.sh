@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs the whole test suite: formatting check, a Release build with warnings as
 # errors (GCC), the install rules checked with a consumer project against the installed package
-# (scripts/check-install.sh, from that build), then the same tests built by clang with
+# (scripts/check-install.sh, from that build), a Slurm job array of the example batch merged and
+# compared with an unsharded run (scripts/slurm-test.sh), then the same tests built by clang with
 # AddressSanitizer + UndefinedBehaviorSanitizer (plus clang's float-cast-overflow and
 # implicit-conversion checks, cmake/Sanitizers.cmake) and libFuzzer instrumentation, the
 # determinism check across the two compilers and thread counts (scripts/determinism.sh), and
@@ -23,6 +24,9 @@ ctest --test-dir build --output-on-failure -j2 --timeout 300
 
 echo "== install + consumer project"
 bash scripts/check-install.sh build  # reuses the Release build
+
+echo "== Slurm: the example batch as a job array on a single-node cluster, merged"
+bash scripts/slurm-test.sh build
 
 # One clang build serves the sanitizer suite and the fuzzers: every target is instrumented with
 # -fsanitize=fuzzer-no-link and the harnesses link into it (GCC's own ASan/UBSan build is left
