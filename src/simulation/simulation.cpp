@@ -201,12 +201,22 @@ SimulationSummary Simulate(const SimulationModel& model, const ControllerOptions
     return EnvironmentalTorques(dist, earth, J_nom, R_BI, environment(t)).total_B() +
            options.extra_torque_B;
   };
-  // The reference at the control and output instants (often the same instant): one slot.
+  // The reference at the control and output instants (often the same instant): one slot. An
+  // instant that is a sample time of the synthesised reference takes that sample: it is the
+  // same evaluation (ReferenceGenerator::Evaluate at the same t and the node's p, which is what
+  // PAt returns at a node), so the bits are the same and the 0.7 us of the evaluation is saved
+  // whenever the control ticks fall on the sample grid (the paper scenario: 0.1 s both).
   double ref_t = NAN;
   ReferenceSample ref_s;
+  std::size_t cursor = 0;  // first sample not before the last instant asked for
   auto reference_at = [&](double t) -> const ReferenceSample& {
     if (t != ref_t) {
-      ref_s = ref.At(model.gen, std::min(t, t_end));
+      const double tc = std::min(t, t_end);
+      while (cursor < ref.samples.size() && ref.samples[cursor].t < tc) ++cursor;
+      if (cursor < ref.samples.size() && ref.samples[cursor].t == tc)
+        ref_s = ref.samples[cursor];
+      else
+        ref_s = ref.At(model.gen, tc);
       ref_t = t;
     }
     return ref_s;
