@@ -53,6 +53,7 @@ struct TuneOptions {
   bool json = false;
   bool no_confirm = false;
   std::string solver = "both";
+  std::string write_gains;  ///< --write-gains: the scenario with the designed gains
 };
 void SetupTune(CLI::App& app, TuneOptions& opt);
 int RunTune(const TuneOptions& opt);

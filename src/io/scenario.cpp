@@ -612,4 +612,32 @@ Scenario LoadScenario(const std::filesystem::path& path) {
   return ParseScenario(doc, path.string(), path.parent_path());
 }
 
+nlohmann::json ScenarioWithGains(const nlohmann::json& doc, double k_a, double k_omega,
+                                 const std::filesystem::path& from_dir,
+                                 const std::filesystem::path& to_dir) {
+  if (!doc.is_object()) throw std::invalid_argument("ScenarioWithGains: not a scenario object");
+  if (!(std::isfinite(k_a) && k_a > 0 && std::isfinite(k_omega) && k_omega > 0))
+    throw std::invalid_argument(
+        fmt::format("ScenarioWithGains: gains must be finite and > 0, got k_a = {}, k_omega = {}",
+                    k_a, k_omega));
+  nlohmann::json out = doc;
+  if (!out.contains("control") || !out["control"].is_object())
+    out["control"] = nlohmann::json::object();
+  out["control"]["k_a_Nm"] = k_a;
+  out["control"]["k_omega_Nms"] = k_omega;
+  if (out.contains("route") && out["route"].is_object() && out["route"].contains("file") &&
+      out["route"]["file"].is_string()) {
+    const std::filesystem::path file = out["route"]["file"].get<std::string>();
+    if (file.is_relative()) {
+      const std::filesystem::path target =
+          std::filesystem::absolute(from_dir.empty() ? "." : from_dir) / file;
+      const std::filesystem::path base = std::filesystem::absolute(to_dir.empty() ? "." : to_dir);
+      const std::filesystem::path rel =
+          target.lexically_normal().lexically_relative(base.lexically_normal());
+      out["route"]["file"] = (rel.empty() ? target.lexically_normal() : rel).generic_string();
+    }
+  }
+  return out;
+}
+
 }  // namespace acsroute

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cli_runner.hpp"
+#include "test_util.hpp"
 
 namespace {
 
@@ -70,6 +71,52 @@ TEST(TuneCommand, BadSolverNameAndMissingFileExitTwo) {
   r = RunCli("tune /nonexistent/scenario.json");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("/nonexistent/scenario.json"), std::string::npos) << r.err;
+}
+
+TEST(TuneCommand, WriteGainsGivesAScenarioThatRunUsesAsItsOwnGains) {
+  acsroute::test_util::TempDir d("tune_write_gains");
+  const std::string out = (d.path / "designed.json").string();
+  const RunResult tune = RunCli("tune " + kSrc +
+                                "/scenarios/paper-l1000.json --no-confirm --json "
+                                "--write-gains " +
+                                out);
+  ASSERT_EQ(tune.code, 0) << tune.err;
+  const nlohmann::json designed = nlohmann::json::parse(tune.out);
+  std::ifstream in(out);
+  const nlohmann::json written = nlohmann::json::parse(in);
+  // The same doubles: JSON writes the shortest text that reads back to the same bits.
+  EXPECT_EQ(written["control"]["k_a_Nm"].get<double>(), designed["k_a_Nm"].get<double>());
+  EXPECT_EQ(written["control"]["k_omega_Nms"].get<double>(), designed["k_omega_Nms"].get<double>());
+  EXPECT_EQ(written["control"]["rate_Hz"], 10);  // the other control keys are kept
+  EXPECT_EQ(written["route"]["type"], "paper");
+  // run takes them as the scenario's gains (no new design) and confirms them.
+  const RunResult run = RunCli("run " + out + " --json");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["gains_source"], "scenario");
+  EXPECT_EQ(j["k_a_Nm"].get<double>(), designed["k_a_Nm"].get<double>());
+  EXPECT_EQ(j["k_omega_Nms"].get<double>(), designed["k_omega_Nms"].get<double>());
+}
+
+TEST(TuneCommand, WriteGainsWritesNothingWhenNoGainsMeetTheTargets) {
+  acsroute::test_util::TempDir d("tune_write_gains_infeasible");
+  const std::filesystem::path out = d.path / "designed.json";
+  const RunResult r = RunCli("tune " + kSrc +
+                             "/scenarios/paper-l3000.json --no-confirm "
+                             "--write-gains " +
+                             out.string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_NE(r.err.find("not written"), std::string::npos) << r.err;
+}
+
+TEST(TuneCommand, WriteGainsIntoAMissingDirectoryExitsTwoBeforeTheDesign) {
+  const RunResult r =
+      RunCli("tune " + kSrc + "/scenarios/paper-l1000.json --write-gains /nonexistent/dir/x.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/dir/x.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the directory does not exist"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");  // nothing was computed
 }
 
 }  // namespace

@@ -932,5 +932,28 @@ TEST(ScenarioTest, CustomEarthRadiusHasAPlausibilityRange) {
   EXPECT_NO_THROW(Parse(doc));
 }
 
+TEST(ScenarioTest, ScenarioWithGainsSetsTheGainsAndKeepsARelativeRouteFilePointingAtTheSameFile) {
+  const json doc = {{"name", "x"},
+                    {"control", {{"rate_Hz", 20}}},
+                    {"route", {{"type", "geojson"}, {"file", "routes/strip.geojson"}}}};
+  const json out = ScenarioWithGains(doc, 0.05, 0.37, "/data/mission", "/data/out/designs");
+  EXPECT_EQ(out["control"]["k_a_Nm"], 0.05);
+  EXPECT_EQ(out["control"]["k_omega_Nms"], 0.37);
+  EXPECT_EQ(out["control"]["rate_Hz"], 20);
+  EXPECT_EQ(out["route"]["file"], "../../mission/routes/strip.geojson");
+  EXPECT_EQ(out["name"], "x");
+  // The same directory: the path is unchanged; an absolute one is never touched.
+  EXPECT_EQ(ScenarioWithGains(doc, 1, 1, "/a", "/a")["route"]["file"], "routes/strip.geojson");
+  json abs = doc;
+  abs["route"]["file"] = "/srv/strip.geojson";
+  EXPECT_EQ(ScenarioWithGains(abs, 1, 1, "/a", "/b")["route"]["file"], "/srv/strip.geojson");
+  // No control section yet: one is made.
+  EXPECT_EQ(ScenarioWithGains(json{{"name", "y"}}, 2, 3, "", "")["control"],
+            (json{{"k_a_Nm", 2}, {"k_omega_Nms", 3}}));
+  EXPECT_THROW(ScenarioWithGains(doc, 0, 1, "", ""), std::invalid_argument);
+  EXPECT_THROW(ScenarioWithGains(doc, 1, std::nan(""), "", ""), std::invalid_argument);
+  EXPECT_THROW(ScenarioWithGains(json::array(), 1, 1, "", ""), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace acsroute

@@ -26,4 +26,14 @@ Scenario LoadScenario(const std::filesystem::path& path);
 Scenario ParseScenario(const nlohmann::json& doc, const std::string& file,
                        const std::filesystem::path& base_dir);
 
+/// The scenario document `doc` (as read from a file in `from_dir`) with the control gains set:
+/// control.k_a_Nm = k_a [N m], control.k_omega_Nms = k_omega [N m s] (the other control keys and
+/// every other key kept as given), and a relative route file (route.file) rewritten relative to
+/// `to_dir`, where the new document will be written, so that it still names the same file. For
+/// `tune --write-gains`. Throws std::invalid_argument if doc is not an object or a gain is not a
+/// finite number > 0.
+nlohmann::json ScenarioWithGains(const nlohmann::json& doc, double k_a, double k_omega,
+                                 const std::filesystem::path& from_dir,
+                                 const std::filesystem::path& to_dir);
+
 }  // namespace acsroute
