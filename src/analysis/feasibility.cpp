@@ -485,7 +485,8 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
       span.reason = fmt::format("the reference covers only {:.1f} s of the {:.1f} s span",
                                 span.value, span.limit);
     }
-    span.margin = LowerMargin(span.value, span.limit);
+    // Pass or fail: the span is covered or it is not; a ratio (+0.0% when it is) says nothing.
+    span.margin = std::nullopt;
     for (Check* c : {&vis, &off, &sz, &tg, &span}) add(*c);
   }
 

@@ -113,6 +113,8 @@ std::string FormatMargin(const std::optional<double>& margin) {
   // Lower limits far below the value (sin zeta against 1e-9) give margins of 1e10 %: those
   // are written with 3 significant digits instead of a string of digits.
   const double pct = 100.0 * *margin;
+  // Ten times the limit and more reads as a factor ("181×"): a percentage of 18 000 does not.
+  if (*margin >= 9.0) return FormatNumber(1.0 + *margin, 3) + "×";
   if (std::abs(pct) < 1e4) return fmt::format("{:+.1f}%", pct);
   const std::string sci = fmt::format("{:.2e}", pct);  // "1.19e+05" -> "1.19e5"
   const std::size_t e = sci.find('e');

@@ -28,9 +28,14 @@ std::string Pad(const std::string& s, std::size_t width, bool right) {
   return right ? fill + s : s + fill;
 }
 
-// A table cell that reads as a number: optional sign, digits, '.', exponent, '%', or "-".
-bool IsNumeric(const std::string& cell) {
+// A table cell that reads as a number: optional sign, digits, '.', exponent, '%', a factor
+// ("181×"), or "-".
+bool IsNumeric(std::string cell) {
   if (cell == "-" || cell == "n/a") return true;
+  static const std::string kTimes = "×";
+  if (cell.size() > kTimes.size() &&
+      cell.compare(cell.size() - kTimes.size(), kTimes.size(), kTimes) == 0)
+    cell.resize(cell.size() - kTimes.size());
   if (cell.empty()) return false;
   bool digit = false;
   for (std::size_t i = 0; i < cell.size(); ++i) {

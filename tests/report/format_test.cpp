@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,18 @@ TEST(ReportFormat, NumbersHaveFourSignificantDigitsAndNoPaddedExponents) {
   EXPECT_EQ(FormatNumber(-INFINITY), "-∞");
   EXPECT_EQ(FormatQuantity(1e-3, "N m"), "0.001 N m");
   EXPECT_EQ(FormatQuantity(2.0, ""), "2");
+}
+
+TEST(ReportFormat, MarginsArePercentagesUpToTenfoldAndFactorsBeyond) {
+  EXPECT_EQ(FormatMargin(0.123), "+12.3%");
+  EXPECT_EQ(FormatMargin(-0.04), "-4.0%");
+  EXPECT_EQ(FormatMargin(0.0), "+0.0%");
+  EXPECT_EQ(FormatMargin(8.5), "+850.0%");
+  EXPECT_EQ(FormatMargin(9.0), "10×");     // the value a tenth of the limit
+  EXPECT_EQ(FormatMargin(180.0), "181×");  // the example
+  EXPECT_EQ(FormatMargin(9.69e10 - 1), "9.69e10×");
+  EXPECT_EQ(FormatMargin(std::nullopt), "-");
+  EXPECT_EQ(FormatMargin(std::numeric_limits<double>::quiet_NaN()), "n/a");
 }
 
 TEST(ReportFormat, TicksAreOneTwoFiveMultiplesInsideTheRange) {

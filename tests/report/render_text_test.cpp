@@ -79,6 +79,15 @@ TEST(RenderText, ParagraphsWrapAtTheWidthWithoutBreakingOrLosingWords) {
   EXPECT_EQ(rejoined, expected);
 }
 
+TEST(RenderText, MarginsAndFactorsAlignAsNumbers) {
+  const std::vector<std::string> lines =
+      Lines(RenderText(OneSection(ReportTable{"", {"margin"}, {{"181×"}, {"+12.3%"}, {"-"}}, {}})));
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_EQ(lines[3], "    181×");
+  EXPECT_EQ(lines[4], "  +12.3%");
+  EXPECT_EQ(lines[5], "       -");
+}
+
 TEST(RenderText, WidthsCountCodePointsNotBytes) {
   // "±" is two bytes in UTF-8 but one column.
   const std::vector<std::string> lines = Lines(

@@ -26,8 +26,9 @@ std::string FormatNumber(double value, int significant = 4);
 std::string FormatQuantity(double value, std::string_view unit, int significant = 4);
 
 /// A margin (limit / value - 1, a fraction) as a signed percentage with one decimal ("+12.3%",
-/// "-4.0%"); beyond ±1e4 % with three significant digits ("+1.19e5%"), as lower limits far
-/// below the value give; "-" when there is none; FormatNumber's words for NaN and infinities.
+/// "-4.0%"); from 9 (the value a tenth of the limit or less) as the factor 1 + margin with three
+/// significant digits ("181×", "9.69e10×"); below -100 % with three significant digits
+/// ("-1.19e5%"); "-" when there is none; FormatNumber's words for NaN and infinities.
 std::string FormatMargin(const std::optional<double>& margin);
 
 /// The parts joined with `separator` ("" for none).
