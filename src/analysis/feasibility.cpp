@@ -450,6 +450,20 @@ FeasibilityResult CheckFeasibility(const ReferenceGenerator& gen,
     from_failure(off, GeometryFailureKind::kOffNadirAboveLimit, kDegPerRad);
     from_failure(sz, GeometryFailureKind::kSinZetaBelowLimit, 1.0);
     from_failure(tg, GeometryFailureKind::kDegenerateTangent, 1.0);
+    // Every check is judged by its own worst value, the failing point's included: a value
+    // beyond its limit never passes, whichever check stopped the synthesis (a target gone below
+    // the horizon is also seen too obliquely there).
+    const auto judge = [&](Check& c, bool within, const char* what) {
+      if (!c.passed || within) return;
+      c.passed = false;
+      c.reason =
+          fmt::format("{} {:.6g} {} beyond its limit {:.6g} {} at t = {:.3f} s{}", what, c.value,
+                      c.unit, c.limit, c.unit, c.worst_t, gf ? " (where the reference stops)" : "");
+    };
+    judge(vis, vis.value > vis.limit, "elevation");
+    judge(off, off.value <= off.limit, "off-nadir angle");
+    judge(sz, sz.value >= sz.limit, "sin(zeta)");
+    judge(tg, tg.value > tg.limit, "sin(zeta) of the tangent");
     vis.margin = std::nullopt;  // a lower limit of 0 deg: no ratio (docs/feasibility.md)
     off.margin = UpperMargin(off.value, off.limit);
     sz.margin = LowerMargin(sz.value, sz.limit);

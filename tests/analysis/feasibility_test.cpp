@@ -234,6 +234,31 @@ TEST(Feasibility, GeometryFailureMakesTheVerdictInfeasibleWithRealValues) {
   EXPECT_EQ(off->worst_t, 0.0);
 }
 
+TEST(Feasibility, NoCheckPassesWithAValueBeyondItsLimitEvenAtTheFailingPoint) {
+  // The batch example's far-away-not-visible route: the target sinks below the horizon, and at
+  // that point sin(zeta) is below its limit too; the sin_zeta check used to pass with a
+  // negative margin.
+  nlohmann::json doc =
+      ReadJsonFile(std::string(ACSROUTE_SOURCE_DIR) + "/scenarios/paper-l1000.json");
+  doc["route"] = {{"type", "geodesic"}, {"from_deg", {10.0, 100.0}}, {"to_deg", {5.0, 101.0}}};
+  doc["imaging"].erase("duration_s");
+  const Scenario sc = ParseScenario(doc, "far.json", ACSROUTE_SOURCE_DIR "/scenarios");
+  const FeasibilityResult r =
+      CheckFeasibility(sc.reference_generator(), sc.reference_options(), sc.mission.spacecraft,
+                       sc.mission.disturbances, FeasibilityOptions{});
+  ASSERT_TRUE(r.geometry_failure);
+  EXPECT_EQ(r.geometry_failure->kind, GeometryFailureKind::kNotVisible);
+  bool saw_negative = false;
+  for (const Check& c : r.checks) {
+    if (c.margin && *c.margin < 0) {
+      saw_negative = true;
+      EXPECT_FALSE(c.passed) << c.name << " margin " << *c.margin;
+      EXPECT_FALSE(c.reason.empty()) << c.name;
+    }
+  }
+  EXPECT_TRUE(saw_negative);  // the case still exercises the rule
+}
+
 TEST(Feasibility, ValidateAcceptsExactlyTheDeclaredRanges) {
   struct Option {
     const char* name;
