@@ -575,15 +575,86 @@ TuningOptions ParseTuning(const std::optional<Section>& s) {
   return o;
 }
 
+// Section "propagation" (`propagate`, docs/propagation.md): the initial attitude (a unit
+// quaternion q_FB or Euler angles of R_BF) and rate relative to the frame F, the wheel momenta
+// (one per wheel of the assembly) and the span, step and output interval.
+PropagationOptions ParsePropagation(const std::optional<Section>& s, int n_wheels) {
+  PropagationOptions o;
+  if (!s) return o;
+  s->AllowOnly({"frame", "q_FB_wxyz", "euler_deg", "euler_sequence", "rate_rad_s",
+                "wheel_momenta_Nms", "start_s", "duration_s", "step_s", "output_interval_s"});
+  o.frame = s->Choice("frame", {"lvlh", "inertial"}, std::string("lvlh")) == "lvlh"
+                ? AttitudeFrame::kLvlh
+                : AttitudeFrame::kInertial;
+  s->AtMostOne("q_FB_wxyz", "euler_deg");
+  if (s->Has("euler_sequence") && !s->Has("euler_deg"))
+    throw s->Detail("euler_sequence", "applies only with \"euler_deg\"");
+  if (s->Has("q_FB_wxyz")) {
+    const auto q = ReadNumbers(s->Get("q_FB_wxyz"), s->file(), s->PathOf("q_FB_wxyz"), 4,
+                               "a unit quaternion [w, x, y, z]");
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (std::abs(norm - 1.0) > 1e-6)
+      throw s->Error("q_FB_wxyz", "a unit quaternion [w, x, y, z] (norm within 1e-6 of 1)",
+                     fmt::format("norm {:.9g}", norm));
+    // JSON's w,x,y,z order meets Eigen's constructor (w, x, y, z) here.
+    o.q_FB = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  } else if (s->Has("euler_deg")) {
+    const auto a = ReadNumbers(s->Get("euler_deg"), s->file(), s->PathOf("euler_deg"), 3,
+                               "angles [about x, about y, about z] in degrees");
+    const EulerSequence seq =
+        s->Choice("euler_sequence", {"321", "231"}, std::string("321")) == "321"
+            ? EulerSequence::k321
+            : EulerSequence::k231;
+    const Eigen::Matrix3d R_BF =
+        RotationFromEuler(seq, kRadPerDeg * Eigen::Vector3d(a[0], a[1], a[2]));
+    o.q_FB = Eigen::Quaterniond(Eigen::Matrix3d(R_BF.transpose())).normalized();
+  }
+  if (s->Has("rate_rad_s")) {
+    const auto w = ReadNumbers(s->Get("rate_rad_s"), s->file(), s->PathOf("rate_rad_s"), 3,
+                               "a rate w_FB_B [x, y, z]");
+    o.w_FB_B = Eigen::Vector3d(w[0], w[1], w[2]);
+  }
+  if (s->Has("wheel_momenta_Nms")) {
+    const std::string key = "wheel_momenta_Nms";
+    const auto h =
+        ReadNumbers(s->Get(key), s->file(), s->PathOf(key), static_cast<std::size_t>(n_wheels),
+                    fmt::format("one momentum per wheel ({} wheels)", n_wheels));
+    o.wheel_momenta = Eigen::Map<const Eigen::VectorXd>(h.data(), n_wheels);
+  }
+  o.start = s->Number("start_s", PropagationOptions::kStartRange, o.start);
+  o.duration =
+      s->OptionalNumber("duration_s", PropagationOptions::kDurationRange).value_or(o.duration);
+  o.step = s->Number("step_s", PropagationOptions::kStepRange, o.step);
+  o.output_interval =
+      s->Number("output_interval_s", PropagationOptions::kOutputIntervalRange, o.output_interval);
+  return o;
+}
+
+// The propagation's steps against limits.max_simulation_steps, reported at step_s when it is
+// finer than its default, else at duration_s (or the section, or the file without one).
+void CheckPropagationWork(const Scenario& sc, const std::optional<Section>& s,
+                          const std::string& file) {
+  const PropagationOptions& o = sc.propagation;
+  const double span = std::isnan(o.duration) ? sc.mission.orbit.period() : o.duration;
+  try {
+    o.CheckSteps(span);
+  } catch (const WorkLimitError& e) {
+    if (!s) throw InputError::Detail(file, "propagation", e.what());
+    const bool finer = o.step < PropagationOptions{}.step && s->Has("step_s");
+    const std::string_view key = finer ? "step_s" : s->Has("duration_s") ? "duration_s" : "";
+    throw s->Detail(key, e.what());
+  }
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
 
 Scenario ParseScenario(const json& doc, const std::string& file,
-                       const std::filesystem::path& base_dir) {
+                       const std::filesystem::path& base_dir, ScenarioUse use) {
   const Section top(doc, "", file);
   top.AllowOnly({"name", "description", "earth", "orbit", "satellite", "route", "imaging", "limits",
-                 "disturbances", "targets", "control", "tuning", "simulation"});
+                 "disturbances", "targets", "control", "tuning", "simulation", "propagation"});
   Scenario sc;
   sc.source = file;
   sc.name = top.String("name", std::filesystem::path(file).stem().string());
@@ -592,7 +663,8 @@ Scenario ParseScenario(const json& doc, const std::string& file,
   sc.mission.orbit = ParseOrbit(top.Child("orbit"), sc.mission.earth);
   Wheels wheel_limits;
   sc.mission.spacecraft = ParseSatellite(top.Child("satellite"), &wheel_limits);
-  sc.mission.route = ParseRoute(top.Child("route"), sc.mission.earth.ellipsoid, base_dir);
+  if (use == ScenarioUse::kImaging || top.Has("route"))
+    sc.mission.route = ParseRoute(top.Child("route"), sc.mission.earth.ellipsoid, base_dir);
   sc.mission.imaging = ParseImaging(top.OptionalChild("imaging"));
   sc.mission.limits = ParseLimits(top.OptionalChild("limits"));
   sc.mission.disturbances =
@@ -603,13 +675,19 @@ Scenario ParseScenario(const json& doc, const std::string& file,
   sc.simulation =
       ParseSimulation(top.OptionalChild("simulation"), wheel_limits, &sc.mission.spacecraft.wheels);
   sc.simulation.work = sc.mission.limits.work;
-  CheckScenarioWork(sc, top.OptionalChild("imaging"), top.OptionalChild("simulation"), file);
+  const std::optional<Section> propagation = top.OptionalChild("propagation");
+  sc.propagation = ParsePropagation(propagation, sc.mission.spacecraft.wheels.size());
+  sc.propagation.work = sc.mission.limits.work;
+  if (use == ScenarioUse::kImaging)
+    CheckScenarioWork(sc, top.OptionalChild("imaging"), top.OptionalChild("simulation"), file);
+  else
+    CheckPropagationWork(sc, propagation, file);
   return sc;
 }
 
-Scenario LoadScenario(const std::filesystem::path& path) {
+Scenario LoadScenario(const std::filesystem::path& path, ScenarioUse use) {
   const json doc = ReadJsonFile(path);
-  return ParseScenario(doc, path.string(), path.parent_path());
+  return ParseScenario(doc, path.string(), path.parent_path(), use);
 }
 
 }  // namespace acsroute

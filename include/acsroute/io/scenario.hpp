@@ -13,17 +13,24 @@
 
 namespace acsroute {
 
+/// What a scenario is loaded for. kImaging (every command but `propagate`): the route is
+/// required and the work of the reference and the simulation over the imaging span is checked.
+/// kPropagation (`propagate`): the route may be absent (mission.route is then null; a route
+/// that is given is still validated) and the propagation's steps are checked instead.
+enum class ScenarioUse { kImaging, kPropagation };
+
 /// Loads and validates a scenario file. Relative route files (GeoJSON) resolve against the
 /// scenario's directory. Throws InputError (file, JSON path, expected, found) for: unreadable
 /// file or invalid JSON (with line:column), wrong type, missing required key, unknown key,
 /// non-finite number, out-of-range value, inertia not symmetric positive definite or violating
 /// the triangle inequality J_ii <= J_jj + J_kk, orbit reaching below the surface, f <= 0,
 /// V <= 0, too few waypoints, missing or malformed route file.
-Scenario LoadScenario(const std::filesystem::path& path);
+Scenario LoadScenario(const std::filesystem::path& path, ScenarioUse use = ScenarioUse::kImaging);
 
 /// Same, from an already parsed document; `file` is used in messages, `base_dir` resolves
 /// relative route files.
 Scenario ParseScenario(const nlohmann::json& doc, const std::string& file,
-                       const std::filesystem::path& base_dir);
+                       const std::filesystem::path& base_dir,
+                       ScenarioUse use = ScenarioUse::kImaging);
 
 }  // namespace acsroute
