@@ -45,6 +45,11 @@ void BuildApp(CLI::App& app, CliState& state) {
   SetupMerge(
       *app.add_subcommand("merge", "join the outputs of batch --shard runs into those of one run"),
       state.merge);
+  SetupPropagate(
+      *app.add_subcommand("propagate",
+                          "open-loop attitude propagation from a given attitude and rate "
+                          "under gravity gradient and the other disturbances (no route)"),
+      state.propagate);
 }
 
 int ReportParseError(CLI::App& app, const CLI::ParseError& e) {
@@ -87,6 +92,7 @@ int Dispatch(const CLI::App& app, const CliState& state) {
   if (app.got_subcommand("run")) return RunRun(state.run);
   if (app.got_subcommand("batch")) return RunBatch(state.batch);
   if (app.got_subcommand("merge")) return RunMerge(state.merge);
+  if (app.got_subcommand("propagate")) return RunPropagate(state.propagate);
   return kBadInput;
 }
 

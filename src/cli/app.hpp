@@ -19,6 +19,7 @@ struct CliState {
   GainsOptions gains;
   BatchOptions batch;
   MergeOptions merge;
+  PropagateOptions propagate;
 };
 
 /// Declares acsroute's subcommands and options on `app`, bound to the members of `state`

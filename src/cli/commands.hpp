@@ -3,6 +3,7 @@
 // arguments and calls the library.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -107,5 +108,18 @@ struct RunOptions {
 };
 void SetupRun(CLI::App& app, RunOptions& opt);
 int RunRun(const RunOptions& opt);
+
+}  // namespace acsroute::cli
+
+namespace acsroute::cli {
+
+struct PropagateOptions {
+  std::string scenario;
+  bool json = false;
+  std::string csv;
+  double duration_s = NAN;  ///< --duration [s]: replaces propagation.duration_s (NaN: absent)
+};
+void SetupPropagate(CLI::App& app, PropagateOptions& opt);
+int RunPropagate(const PropagateOptions& opt);
 
 }  // namespace acsroute::cli
