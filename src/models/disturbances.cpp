@@ -34,6 +34,13 @@ double ExponentialAtmosphereDensity(double height_m) {
   return b.rho0 * std::exp(-dh / b.H_km);
 }
 
+double ExponentialAtmosphereBandFloor(double height_m) {
+  const double h_km = height_m / 1000.0;
+  std::size_t i = 0;
+  while (i + 1 < kBands.size() && h_km >= kBands[i + 1].h0_km) ++i;
+  return kBands[i].h0_km * 1000.0;
+}
+
 Eigen::Vector3d GravityGradientTorque_B(double mu, const Eigen::Vector3d& p_IoS_B,
                                         const Eigen::Matrix3d& J_B) {
   const double r2 = p_IoS_B.squaredNorm();

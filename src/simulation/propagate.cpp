@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
-#include "acsroute/math/integrators.hpp"
 #include "acsroute/simulation/simulation.hpp"
 
 namespace acsroute {
@@ -124,13 +124,11 @@ PropagationSummary Propagate(const PropagationModel& m, const PropagationOptions
   const Orbit& orbit = m.orbit;
   const DisturbanceModel& dist = m.disturbances;
   const WheelAxes& axes = m.spacecraft.wheels.axes_B;
-  const int nw = m.spacecraft.wheels.size();
   // The plant has J + dJ. EnvironmentalTorques adds dJ to the J it is given, so it gets the
   // nominal J (the gravity gradient then acts on J + dJ, once), as in Simulate.
   const Eigen::Matrix3d& J_nom = m.spacecraft.J_B;
   const Eigen::Matrix3d J_true = J_nom + dist.inertia_error_B;
   const Eigen::Matrix3d J_true_inv = J_true.inverse();
-  const WheelVector tau = WheelVector::Zero(nw);
 
   PropagationSummary sum;
   sum.t_start = options.start;
@@ -141,30 +139,150 @@ PropagationSummary Propagate(const PropagationModel& m, const PropagationOptions
   sum.energy0 = BodyKineticEnergy(J_true, x);
   sum.max_rate = x.w_IB_B.norm();
 
-  // The attitude-independent environment depends on t only: RK4 needs it at t, t + h/2 (twice)
-  // and t + h, and the next step starts at t + h, so two cached times halve the work.
-  struct EnvCache {
-    double t = NAN;
-    EnvironmentState env;
+  // The external torque at a stage is EnvironmentalTorques(...).total_B() written out: the
+  // gravity gradient k (p_B x J p_B) with k = 3 mu / |p|^5 and the aerodynamic torque
+  // c (e_a x v_B) with c = -rho C_x S r_a |v| / 2 (= -rho C_x S v^2 r_a (e_a x e_v) / 2), where
+  // k, c, p_I and v_rel_I depend on the time only and are formed once per RK4 time.
+  struct TimeEnv {
+    Eigen::Vector3d p_I = Eigen::Vector3d::Zero(), v_rel_I = Eigen::Vector3d::Zero();
+    double k_gg = 0, c_aero = 0;
   };
-  std::array<EnvCache, 2> env_cache;
-  int env_next = 0;
-  auto environment = [&](double t) -> const EnvironmentState& {
-    for (const EnvCache& c : env_cache)
-      if (c.t == t) return c.env;
-    EnvCache& c = env_cache[env_next];
-    env_next ^= 1;
+  const bool gg = dist.gravity_gradient, aero = dist.aerodynamic.enabled;
+  const AerodynamicModel& am = dist.aerodynamic;
+  const Eigen::Vector3d e_a = am.cp_direction_B;
+  const Eigen::Vector3d w_E = earth.w_IE_I();
+  const double t0 = options.start;
+  // The wheels hold their momenta (tau = 0: RK4 on h' = 0 returns h exactly), so A h is a
+  // constant of the run and the state integrated is (q_IB, w_IB_B).
+  const Eigen::Vector3d Ah = AxesTimes(axes, x.h);
+
+  // Circular orbits (the fast path): the orbit turns in its plane at n, so from an exact state
+  // (p_a, v_a) = StateAt(t_a), p(t_a + d) = cos(n d) p_a + sin(n d) v_a / n and v likewise; on
+  // the half-step lattice of a run the cosines and sines come from one rotation by n h / 2 per
+  // lattice point, re-anchored on StateAt every kAnchor points (the rounding of kAnchor complex
+  // products, < 1e-13 relative). The density is interpolated (cubic Lagrange) between exact
+  // values at nodes 1 s apart while the four nodes lie in one band of the atmosphere table
+  // (else evaluated exactly): along a circular orbit the geodetic height changes by <= r f n
+  // ~ 25 m/s (f the flattening), so |rho''''| / rho <= ~1e-11 s^-4 above 100 km (scale heights
+  // >= 5.4 km) and the interpolation error, <= (9/16) max|rho''''| / 4! (1 s)^4, is < 3e-13 of
+  // rho (docs/propagation.md). Other orbits: EnvironmentAt at every RK4 time.
+  const bool circular = orbit.elements().eccentricity == 0.0;
+  const double n_orbit = orbit.mean_motion();
+  const bool interpolate_density = circular && aero && !am.fixed_density;
+  constexpr double kNodeSpacing = 1.0;  // [s]
+  constexpr long kAnchor = 256;
+  auto exact_density = [&](double t) {
     const OrbitState os = orbit.StateAt(t);
-    c.t = t;
-    c.env = EnvironmentAt(dist, earth, os.p_IoS_I, os.v_IoS_I, t);
-    return c.env;
+    return EnvironmentAt(dist, earth, os.p_IoS_I, os.v_IoS_I, t).density;
   };
-  auto rates = [&](double t, const PlantVector& v) {
-    const PlantState s = Unpack(v, nw);
-    const Eigen::Matrix3d R_BI = s.q_IB.toRotationMatrix().transpose();
-    const Eigen::Vector3d M =
-        EnvironmentalTorques(dist, earth, J_nom, R_BI, environment(t)).total_B();
-    return PackRates(PlantDerivative(J_true, J_true_inv, axes, s, tau, M));
+  auto node_height = [&](double t) {
+    const OrbitState os = orbit.StateAt(t);
+    return GeodeticHeight(earth.ellipsoid, earth.R_IE(t).transpose() * os.p_IoS_I);
+  };
+  // Nodes t0 + (k - 1 .. k + 2) s around the interval [t0 + k, t0 + k + 1) of the time asked.
+  long node_k = std::numeric_limits<long>::min();
+  std::array<double, 4> node_rho{}, node_floor{};
+  auto set_node = [&](int i, long k) {
+    const double tn = t0 + static_cast<double>(k) * kNodeSpacing;
+    node_rho[i] = exact_density(tn);
+    node_floor[i] = ExponentialAtmosphereBandFloor(node_height(tn));
+  };
+  auto density_at = [&](double t, const Eigen::Vector3d& p_I, const Eigen::Vector3d& v_I) {
+    const double tau_s = (t - t0) / kNodeSpacing;  // >= 0: the lattice starts at t0
+    const long k = tau_s >= 0 ? static_cast<long>(tau_s) : static_cast<long>(std::floor(tau_s));
+    if (k != node_k) {
+      if (node_k != std::numeric_limits<long>::min() && k == node_k + 1) {
+        std::rotate(node_rho.begin(), node_rho.begin() + 1, node_rho.end());
+        std::rotate(node_floor.begin(), node_floor.begin() + 1, node_floor.end());
+        set_node(3, k + 2);
+      } else {
+        for (int i = 0; i < 4; ++i) set_node(i, k - 1 + i);
+      }
+      node_k = k;
+    }
+    if (node_floor[0] != node_floor[3] || node_floor[1] != node_floor[2] ||
+        node_floor[0] != node_floor[1])
+      return EnvironmentAt(dist, earth, p_I, v_I, t).density;
+    const double u = tau_s - static_cast<double>(k);
+    const double um = u + 1, u1 = u - 1, u2 = u - 2;
+    return (-u * u1 * u2 * node_rho[0] + 3 * um * u1 * u2 * node_rho[1] -
+            3 * um * u * u2 * node_rho[2] + um * u * u1 * node_rho[3]) /
+           6.0;
+  };
+  auto gg_factor = [&](const Eigen::Vector3d& p_I) {
+    const double r2 = p_I.squaredNorm();
+    return 3.0 * earth.mu / (r2 * r2 * std::sqrt(r2));
+  };
+  // k_gg: 3 mu / |p|^5, given (the anchor's on a circle, where |p| is constant) or from p.
+  auto time_env = [&](double t, const Eigen::Vector3d& p_I, const Eigen::Vector3d& v_I,
+                      double k_gg) {
+    TimeEnv e;
+    e.p_I = p_I;
+    if (gg) e.k_gg = std::isnan(k_gg) ? gg_factor(p_I) : k_gg;
+    if (aero) {
+      e.v_rel_I = v_I - w_E.cross(p_I);
+      const double rho = interpolate_density ? density_at(t, p_I, v_I)
+                                             : EnvironmentAt(dist, earth, p_I, v_I, t).density;
+      e.c_aero = -0.5 * rho * am.drag_coefficient * am.area * am.cp_offset * e.v_rel_I.norm();
+    }
+    return e;
+  };
+
+  // The plant's rates (PlantDerivative's equations with tau = 0 and the constant A h) at a
+  // stage y = (q_w, q_x, q_y, q_z, w) in the environment e. The rotation is that of q / |q|
+  // (the stage quaternions are off the unit sphere by O(h^2 w^2)); q' = q (x) (0, w) / 2.
+  using Vec7 = Eigen::Matrix<double, 7, 1>;
+  const Eigen::Matrix3d& J = J_true;
+  const Eigen::Matrix3d& Ji = J_true_inv;
+  auto deriv = [&](const Vec7& y, const TimeEnv& e) __attribute__((always_inline)) {
+    const double qw = y[0], qx = y[1], qy = y[2], qz = y[3], wx = y[4], wy = y[5], wz = y[6];
+    const double s = 2.0 / (qw * qw + qx * qx + qy * qy + qz * qz);
+    // R_IB of q / |q| (Eigen's toRotationMatrix scaled by 1 / |q|^2), entries r_ij.
+    const double xx = s * qx * qx, yy = s * qy * qy, zz = s * qz * qz;
+    const double xy = s * qx * qy, xz = s * qx * qz, yz = s * qy * qz;
+    const double xw = s * qx * qw, yw = s * qy * qw, zw = s * qz * qw;
+    const double r00 = 1 - (yy + zz), r01 = xy - zw, r02 = xz + yw;
+    const double r10 = xy + zw, r11 = 1 - (xx + zz), r12 = yz - xw;
+    const double r20 = xz - yw, r21 = yz + xw, r22 = 1 - (xx + yy);
+    double mx = 0, my = 0, mz = 0;
+    if (gg) {  // k p_B x J p_B, p_B = R_IB^T p_I
+      const double px = e.p_I.x(), py = e.p_I.y(), pz = e.p_I.z();
+      const double bx = r00 * px + r10 * py + r20 * pz;
+      const double by = r01 * px + r11 * py + r21 * pz;
+      const double bz = r02 * px + r12 * py + r22 * pz;
+      const double jx = J(0, 0) * bx + J(0, 1) * by + J(0, 2) * bz;
+      const double jy = J(1, 0) * bx + J(1, 1) * by + J(1, 2) * bz;
+      const double jz = J(2, 0) * bx + J(2, 1) * by + J(2, 2) * bz;
+      mx += e.k_gg * (by * jz - bz * jy);
+      my += e.k_gg * (bz * jx - bx * jz);
+      mz += e.k_gg * (bx * jy - by * jx);
+    }
+    if (aero) {  // c e_a x v_B, v_B = R_IB^T v_rel_I
+      const double vx = e.v_rel_I.x(), vy = e.v_rel_I.y(), vz = e.v_rel_I.z();
+      const double bx = r00 * vx + r10 * vy + r20 * vz;
+      const double by = r01 * vx + r11 * vy + r21 * vz;
+      const double bz = r02 * vx + r12 * vy + r22 * vz;
+      mx += e.c_aero * (e_a.y() * bz - e_a.z() * by);
+      my += e.c_aero * (e_a.z() * bx - e_a.x() * bz);
+      mz += e.c_aero * (e_a.x() * by - e_a.y() * bx);
+    }
+    // J w' = M - w x (J w + A h)
+    const double hx = J(0, 0) * wx + J(0, 1) * wy + J(0, 2) * wz + Ah.x();
+    const double hy = J(1, 0) * wx + J(1, 1) * wy + J(1, 2) * wz + Ah.y();
+    const double hz = J(2, 0) * wx + J(2, 1) * wy + J(2, 2) * wz + Ah.z();
+    const double ux = mx - (wy * hz - wz * hy);
+    const double uy = my - (wz * hx - wx * hz);
+    const double uz = mz - (wx * hy - wy * hx);
+    Vec7 d;
+    d[4] = Ji(0, 0) * ux + Ji(0, 1) * uy + Ji(0, 2) * uz;
+    d[5] = Ji(1, 0) * ux + Ji(1, 1) * uy + Ji(1, 2) * uz;
+    d[6] = Ji(2, 0) * ux + Ji(2, 1) * uy + Ji(2, 2) * uz;
+    // q' = q (x) (0, w) / 2: scalar -q_v.w / 2, vector (q_w w + q_v x w) / 2.
+    d[0] = -0.5 * (qx * wx + qy * wy + qz * wz);
+    d[1] = 0.5 * (qw * wx + (qy * wz - qz * wy));
+    d[2] = 0.5 * (qw * wy + (qz * wx - qx * wz));
+    d[3] = 0.5 * (qw * wz + (qx * wy - qy * wx));
+    return d;
   };
 
   auto make_row = [&](double t, const PlantState& s) {
@@ -187,17 +305,18 @@ PropagationSummary Propagate(const PropagationModel& m, const PropagationOptions
     row.aerodynamic_B = d.aerodynamic_B;
     return row;
   };
-  auto emit = [&](double t, const PlantState& s) {
-    ++sum.rows;
-    if (on_row) on_row(make_row(t, s));
-  };
-
-  auto track = [&](const PlantState& s) {
-    sum.max_rate = std::max(sum.max_rate, s.w_IB_B.norm());
+  // The drifts of H_I and E are sampled at the output instants and the end (a rotation and
+  // two products per sample, kept out of the steps).
+  auto sample = [&](const PlantState& s) {
     sum.max_momentum_drift =
         std::max(sum.max_momentum_drift, (TotalMomentum_I(J_true, axes, s) - sum.H0_I).norm());
     sum.max_energy_drift =
         std::max(sum.max_energy_drift, std::abs(BodyKineticEnergy(J_true, s) - sum.energy0));
+  };
+  auto emit = [&](double t, const PlantState& s) {
+    ++sum.rows;
+    sample(s);
+    if (on_row) on_row(make_row(t, s));
   };
 
   // Whole output intervals of n_sub equal steps, then the rest of the span in equal steps.
@@ -211,17 +330,59 @@ PropagationSummary Propagate(const PropagationModel& m, const PropagationOptions
       rest > 1e-9 * interval
           ? static_cast<long>(std::clamp(std::ceil(rest / options.step - 1e-9), 1.0, cap))
           : 0L;
-  const double t0 = options.start;
-  PlantVector v = Pack(x);
+  Vec7 y;
+  y << x.q_IB.w(), x.q_IB.x(), x.q_IB.y(), x.q_IB.z(), x.w_IB_B;
+  auto state_of = [&](const Vec7& v) {
+    PlantState s;
+    s.q_IB = Eigen::Quaterniond(v[0], v[1], v[2], v[3]);
+    s.w_IB_B = v.segment<3>(4);
+    s.h = x.h;
+    return s;
+  };
   emit(t0, x);
+  double max_w2 = x.w_IB_B.squaredNorm();
+  // n RK4 steps of h from t_from: the times are the half-step lattice t_from + m h / 2.
   auto run = [&](double t_from, long n, double h) {
+    const double h2 = 0.5 * h;
+    const double cd = std::cos(n_orbit * h2), sd = std::sin(n_orbit * h2);
+    OrbitState anchor;
+    double c = 1, sn = 0, k_anchor = 0;
+    auto env_at = [&](long m) {
+      const double t = t_from + static_cast<double>(m) * h2;
+      if (!circular) {
+        const OrbitState os = orbit.StateAt(t);
+        return time_env(t, os.p_IoS_I, os.v_IoS_I, NAN);
+      }
+      if (m % kAnchor == 0) {
+        anchor = orbit.StateAt(t);
+        k_anchor = gg ? gg_factor(anchor.p_IoS_I) : 0.0;
+        c = 1;
+        sn = 0;
+      } else {
+        const double c_next = c * cd - sn * sd;
+        sn = sn * cd + c * sd;
+        c = c_next;
+      }
+      const Eigen::Vector3d p = c * anchor.p_IoS_I + (sn / n_orbit) * anchor.v_IoS_I;
+      const Eigen::Vector3d v = c * anchor.v_IoS_I - (sn * n_orbit) * anchor.p_IoS_I;
+      return time_env(t, p, v, k_anchor);
+    };
+    TimeEnv e0 = env_at(0);
     for (long j = 0; j < n; ++j) {
-      v = Rk4Step(rates, t_from + static_cast<double>(j) * h, v, h);
-      x = Unpack(v, nw);
-      v = Pack(x);  // back on the unit sphere after every step, as Simulate does
-      track(x);
+      const TimeEnv e1 = env_at(2 * j + 1);
+      const TimeEnv e2 = env_at(2 * j + 2);
+      // Rk4Step (math/integrators.hpp), the stage times' environments shared.
+      const Vec7 k1 = deriv(y, e0);
+      const Vec7 k2 = deriv(y + h2 * k1, e1);
+      const Vec7 k3 = deriv(y + h2 * k2, e1);
+      const Vec7 k4 = deriv(y + h * k3, e2);
+      y += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      y.head<4>().normalize();  // back on the unit sphere after every step, as Unpack does
+      e0 = e2;
+      max_w2 = std::max(max_w2, y.segment<3>(4).squaredNorm());
     }
     sum.steps += n;
+    x = state_of(y);
   };
   for (long k = 0; k < whole; ++k) {
     const double tk = t0 + static_cast<double>(k) * interval;
@@ -231,6 +392,7 @@ PropagationSummary Propagate(const PropagationModel& m, const PropagationOptions
   if (n_last > 0)
     run(t0 + static_cast<double>(whole) * interval, n_last, rest / static_cast<double>(n_last));
   emit(sum.t_end, x);
+  sum.max_rate = std::sqrt(max_w2);
   sum.final = x;
   sum.final_row = make_row(sum.t_end, x);
   sum.H_final_I = TotalMomentum_I(J_true, axes, x);

@@ -119,7 +119,7 @@ Drift TorqueFree(double h, double T, const WheelVector& wheels) {
   o.wheel_momenta = wheels;
   o.duration = T;
   o.step = h;
-  o.output_interval = T;
+  o.output_interval = 1.0;  // the drifts are sampled at the rows (every 1 s) and the end
   const PropagationSummary r = Propagate(s.model(), o);
   EXPECT_EQ(r.steps, std::lround(T / h));
   return {r.max_momentum_drift / r.H0_I.norm(), r.max_energy_drift / r.energy0};

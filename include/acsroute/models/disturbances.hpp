@@ -17,6 +17,9 @@ namespace acsroute {
 /// data/atmosphere_exponential.csv). Below 0 m the sea-level band is used; above 1000 km the last
 /// band is extrapolated. Pure and cheap.
 double ExponentialAtmosphereDensity(double height_m);
+/// [m] the lower edge of the altitude band ExponentialAtmosphereDensity uses at height_m (0 for
+/// the sea-level band): within one band the density is a smooth function of the height.
+double ExponentialAtmosphereBandFloor(double height_m);
 
 /// Aerodynamic model of sec. 3.2: M_atm = -rho C_x S v^2 r_a (e_a x e_v) / 2.
 struct AerodynamicModel {
