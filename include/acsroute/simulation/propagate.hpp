@@ -133,7 +133,8 @@ struct PropagationRow {
   Eigen::Vector3d aerodynamic_B = Eigen::Vector3d::Zero();       ///< [N m]
 };
 
-/// What a propagation did. The maxima are taken over every step's end (and the start).
+/// What a propagation did. max_rate is taken over every step's end (and the start); the drifts
+/// of H_I and E are sampled at the output instants and the end.
 struct PropagationSummary {
   double t_start = 0, t_end = 0;  ///< [s] from the epoch
   long steps = 0;                 ///< RK4 steps taken
@@ -156,7 +157,9 @@ PlantState InitialPropagationState(const PropagationModel& model, const Propagat
 /// Propagates the plant open loop over [start, start + duration] (duration NaN: one orbit
 /// period). The external torque at every RK4 stage is EnvironmentalTorques(...).total_B() with
 /// the stage's attitude and the environment at the stage time (the same torque the closed-loop
-/// simulation applies); the wheels' motor torques are zero. `on_row` (optional) receives a row
+/// simulation applies), evaluated once per RK4 time; on a circular orbit the air density there
+/// is interpolated between exact values 1 s apart (< 3e-13 relative, docs/propagation.md). The
+/// wheels' motor torques are zero. `on_row` (optional) receives a row
 /// at start, every output interval and at the end; nothing grows with the span. Throws
 /// std::invalid_argument on invalid options and WorkLimitError before the first step when the
 /// run would exceed options.work.max_simulation_steps.
