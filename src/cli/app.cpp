@@ -50,6 +50,44 @@ void BuildApp(CLI::App& app, CliState& state) {
                           "open-loop attitude propagation from a given attitude and rate "
                           "under gravity gradient and the other disturbances (no route)"),
       state.propagate);
+
+  // Every command's --help ends with its exit codes and one example (docs/cli.md has the rest).
+  struct Footer {
+    const char* command;
+    const char* exit_codes;
+    const char* example;
+  };
+  static constexpr Footer kFooters[] = {
+      {"reference", "0 the reference was built, 1 geometry failure, 2 bad input",
+       "acsroute reference scenarios/paper-l1000.json --csv reference.csv"},
+      {"check", "0 feasible, 1 infeasible or geometry failure, 2 bad input",
+       "acsroute check scenarios/paper-l1000.json --json"},
+      {"simulate",
+       "0 simulated to the end, 1 no reference or the simulation stopped early, 2 bad input "
+       "(also: no gains in the scenario)",
+       "acsroute simulate scenarios/paper-l1000.json --csv simulation.csv"},
+      {"tune",
+       "0 the targets are met (and confirmed), 1 not (infeasible route, unreachable targets, "
+       "simulated errors above the targets), 2 bad input",
+       "acsroute tune scenarios/paper-l1000.json --write-gains designed.json"},
+      {"run", "0 feasible, 1 infeasible or geometry failure, 2 bad input",
+       "acsroute run scenarios/paper-l1000.json --report report.html"},
+      {"gains", "0 every cell feasible, 1 some cell not feasible, 2 a cell failed or bad input",
+       "acsroute gains scenarios/gains-example.json --csv table.csv --md table.md"},
+      {"batch",
+       "0 all feasible, 1 some infeasible or geometry failure, 2 an error row or bad input",
+       "acsroute batch scenarios/batch-example.jsonl --base scenarios/paper-l1000.json --out out"},
+      {"merge",
+       "0 all feasible, 1 some infeasible or geometry failure, 2 an error row, missing or "
+       "repeated candidates, or bad input (what the unsharded batch would give)",
+       "acsroute merge scenarios/batch-example.jsonl --base scenarios/paper-l1000.json --out all "
+       "out/shard-*"},
+      {"propagate", "0 propagated, 2 bad input",
+       "acsroute propagate scenarios/paper-l1000.json --duration 6000 --csv propagation.csv"},
+  };
+  for (const Footer& f : kFooters)
+    app.get_subcommand(f.command)->footer(
+        fmt::format("\nExit codes: {}.\nExample:\n  {}\n", f.exit_codes, f.example));
 }
 
 int ReportParseError(CLI::App& app, const CLI::ParseError& e) {

@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_runner.hpp"
 
@@ -220,6 +222,41 @@ TEST(Cli, WorkAboveItsCapIsExitCode2WithTheEstimate) {
       << r.err;
   EXPECT_TRUE(r.out.empty());
   std::filesystem::remove(bad);
+}
+
+TEST(Cli, EveryCommandsHelpNamesItsExitCodesAndAnExampleThatRuns) {
+  // The commands as the top-level help lists them, so a new command without a footer fails.
+  const RunResult top = RunCli("--help");
+  ASSERT_EQ(top.code, 0);
+  const std::size_t start = top.out.find("Subcommands:");
+  ASSERT_NE(start, std::string::npos) << top.out;
+  std::vector<std::string> commands;
+  std::istringstream lines(top.out.substr(start));
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string name;
+    if (words >> name) commands.push_back(name);
+  }
+  ASSERT_GE(commands.size(), 9u);
+  // Examples are run for real from a directory that sees the shipped scenarios; the multi-run
+  // ones (gains, batch, merge) only have their help checked, to keep the test quick.
+  const acsroute::test_util::TempDir d("cli_examples");
+  std::filesystem::create_directory_symlink(kSrc + "/scenarios", d.path / "scenarios");
+  for (const std::string& c : commands) {
+    const RunResult help = RunCli(c + " --help");
+    EXPECT_EQ(help.code, 0) << c;
+    EXPECT_NE(help.out.find("Exit codes: 0 "), std::string::npos) << c << help.out;
+    const std::size_t ex = help.out.find("Example:\n  acsroute " + c + " ");
+    ASSERT_NE(ex, std::string::npos) << c << help.out;
+    if (c == "gains" || c == "batch" || c == "merge") continue;
+    const std::size_t from = ex + std::string("Example:\n  acsroute ").size();
+    const std::string example = help.out.substr(from, help.out.find('\n', from) - from);
+    const acsroute::test_util::CommandResult r = acsroute::test_util::RunShell(
+        "cd '" + d.path.string() + "' && " + ACSROUTE_CLI_PATH + " " + example + " 2>&1");
+    EXPECT_EQ(r.code, 0) << c << ": " << example << "\n" << r.out;
+  }
 }
 
 }  // namespace
