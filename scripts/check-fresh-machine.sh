@@ -45,6 +45,10 @@ fi
 commit="$(git -C "$repo_root" rev-parse --verify "$ref^{commit}")"
 
 root="$(mktemp -d /var/tmp/acsroute-fresh.XXXXXX)"
+# mktemp makes the directory 0700; as the chroot's / it must be 0755 like a real machine's, or
+# no user but root can reach /bin/sh inside it (munge's postinst runs `su munge -s /bin/sh` and
+# failed with "Permission denied"; apt's _apt sandbox user could not reach its cache either).
+chmod 0755 "$root"
 mounted=()
 
 cleanup() {
