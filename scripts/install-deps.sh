@@ -24,8 +24,9 @@ packages=(
   # an independent XML parser (xmllint). The tests skip with a message when these are absent.
   chromium libxml2-utils
   # The Slurm test (scripts/slurm-test.sh): a single-node cluster (slurmctld, slurmd) runs the
-  # example batch as a job array; munge authenticates its daemons and clients.
-  slurm-wlm munge
+  # example batch as a job array; munge authenticates its daemons and clients; iproute2's `ss`
+  # finds free ports (not in a minimal Debian: the fresh-machine check found it missing).
+  slurm-wlm munge iproute2
 )
 if [ "${1:-}" = "--list" ]; then  # the package list, one per line (tests/deps uses it)
   printf '%s\n' "${packages[@]}"

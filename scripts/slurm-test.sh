@@ -40,7 +40,7 @@ fail() {
 
 # --- packages
 missing=()
-for p in slurm-wlm munge; do
+for p in slurm-wlm munge iproute2; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -51,7 +51,7 @@ if [ ${#missing[@]} -gt 0 ]; then
     fail "apt-get install ${missing[*]} failed"
 fi
 for tool in munged munge unmunge slurmctld slurmd sbatch scontrol sinfo squeue scancel setpriv ss; do
-  command -v "$tool" >/dev/null 2>&1 || fail "$tool not found after installing slurm-wlm and munge"
+  command -v "$tool" >/dev/null 2>&1 || fail "$tool not found after installing slurm-wlm, munge and iproute2"
 done
 id munge >/dev/null 2>&1 || fail "no munge user (the munge package creates it)"
 start=$SECONDS
