@@ -10,7 +10,7 @@
 # everything on exit, error or interrupt.
 #
 # Installs Debian's slurm-wlm and munge first if missing (apt-get). If the cluster cannot be
-# started, the script fails (exit 1) with the reason and the daemons' logs: it never skips.
+# started, the script exits 3 with the reason and the daemons' logs (a wrong result: exit 1).
 # Needs root. About 20-30 s once the packages are installed.
 #
 # Usage: bash scripts/slurm-test.sh BUILD_DIR   (BUILD_DIR holds the acsroute executable)
@@ -36,6 +36,13 @@ fi
 fail() {
   echo "slurm-test: FAIL: $*" >&2
   exit 1
+}
+# The cluster itself does not come up on this machine (e.g. slurmd 22.05 needs a mounted cgroup
+# filesystem, which a chroot or a bare container lacks): exit 3 with the reason and the daemons'
+# logs, so that the caller can tell it from a wrong result (exit 1).
+cannot_start() {
+  echo "slurm-test: SLURM CANNOT START ON THIS MACHINE: $*" >&2
+  exit 3
 }
 
 # --- packages
@@ -142,11 +149,11 @@ setpriv --reuid=munge --regid=munge --init-groups -- munged --foreground \
 pids+=($!)
 for _ in $(seq 100); do  # up to 10 s
   munge --socket="$socket" -n 2>/dev/null | unmunge --socket="$socket" >/dev/null 2>&1 && break
-  kill -0 "${pids[0]}" 2>/dev/null || fail "munged exited at its start"
+  kill -0 "${pids[0]}" 2>/dev/null || cannot_start "munged exited at its start"
   sleep 0.1
 done
 munge --socket="$socket" -n | unmunge --socket="$socket" >/dev/null ||
-  fail "munged does not answer on $socket"
+  cannot_start "munged does not answer on $socket"
 
 # --- slurm.conf: one node, one partition, no cgroups, free ports
 free_port() {  # the first port from $1 up that nothing listens on and that $2 is not
@@ -203,7 +210,7 @@ slurmd -D -N "$node" -f "$SLURM_CONF" >>"$work/log/slurmd-stdout.log" 2>&1 &
 pids+=($!)
 ready=0
 for _ in $(seq 300); do  # up to 30 s
-  for k in 1 2; do kill -0 "${pids[k]}" 2>/dev/null || fail "a Slurm daemon exited at its start"; done
+  for k in 1 2; do kill -0 "${pids[k]}" 2>/dev/null || cannot_start "a Slurm daemon exited at its start"; done
   state="$(sinfo -h -n "$node" -o %T 2>/dev/null || true)"
   if scontrol ping 2>/dev/null | grep -q "UP" && [ "$state" = "idle" ]; then
     ready=1
@@ -212,7 +219,7 @@ for _ in $(seq 300); do  # up to 30 s
   case "$state" in
     drain* | inval* | down*)
       sinfo -R >&2 || true
-      fail "node $node is $state at its registration (reason above)"
+      cannot_start "node $node is $state at its registration (reason above)"
       ;;
   esac
   sleep 0.1
@@ -220,7 +227,7 @@ done
 if [ "$ready" -ne 1 ]; then
   scontrol ping >&2 || true
   sinfo -N -l >&2 || true
-  fail "the cluster did not come up within 30 s (scontrol ping UP and node $node idle)"
+  cannot_start "the cluster did not come up within 30 s (scontrol ping UP and node $node idle)"
 fi
 echo "slurm-test: cluster up on $node ($cpus CPUs, ports $ctld_port/$slurmd_port) after" \
   "$((SECONDS - start)) s"

@@ -26,7 +26,18 @@ echo "== install + consumer project"
 bash scripts/check-install.sh build  # reuses the Release build
 
 echo "== Slurm: the example batch as a job array on a single-node cluster, merged"
-bash scripts/slurm-test.sh build
+# Exit 3: the cluster could not start on this machine (its daemons' logs are above). That is
+# reported as loudly as it gets, but does not fail the suite: whether the CI machine can run
+# slurmd (cgroup filesystem, systemd) is not known yet. Any wrong result (exit 1) fails it.
+slurm_rc=0
+bash scripts/slurm-test.sh build || slurm_rc=$?
+if [ "$slurm_rc" -eq 3 ]; then
+  printf '\n%s\n%s\n%s\n\n' "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!" \
+    "!!! THE SLURM TEST DID NOT RUN: Slurm cannot start on this machine (see above)" \
+    "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!" >&2
+elif [ "$slurm_rc" -ne 0 ]; then
+  exit "$slurm_rc"
+fi
 
 # One clang build serves the sanitizer suite and the fuzzers: every target is instrumented with
 # -fsanitize=fuzzer-no-link and the harnesses link into it (GCC's own ASan/UBSan build is left
