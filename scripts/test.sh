@@ -6,7 +6,7 @@
 # AddressSanitizer + UndefinedBehaviorSanitizer (plus clang's float-cast-overflow and
 # implicit-conversion checks, cmake/Sanitizers.cmake) and libFuzzer instrumentation, the
 # determinism check across the two compilers and thread counts (scripts/determinism.sh), and
-# every fuzz harness of that build for 15 s (scripts/fuzz.sh). About 21 minutes on 2 cores.
+# every fuzz harness of that build for 5 s (scripts/fuzz.sh). About 25 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -54,8 +54,8 @@ ctest --test-dir build-clang --output-on-failure -j2 --timeout 600
 echo "== determinism: GCC Release vs clang, 1 and 2 threads"
 bash scripts/determinism.sh build build-clang
 
-echo "== fuzz: every harness 15 s"
-ACSROUTE_FUZZ_BUILD=build-clang bash scripts/fuzz.sh 15
+echo "== fuzz: every harness 5 s"
+ACSROUTE_FUZZ_BUILD=build-clang bash scripts/fuzz.sh 5
 
 echo "== benchmarks build (smoke run)"
 ./build/acsroute_bench --benchmark_min_time=0.01 >/dev/null

@@ -1,6 +1,6 @@
 #pragma once
-// Helpers shared by the tests: a fresh temporary directory per test, reading a file whole, and
-// running a shell command for its output.
+// Helpers shared by the tests: a fresh temporary directory per test, reading a file whole,
+// splitting text into lines, and running a shell command for its output.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,9 +8,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
+#include <vector>
 
 namespace acsroute::test_util {
 
@@ -38,6 +41,26 @@ inline std::string ReadText(const std::filesystem::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// The lines of `text`, without their '\n' (a last line without one counts too).
+inline std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+/// The message of the E that `f` throws, "" if it returns; any other exception propagates (and
+/// fails the test).
+template <class E = std::runtime_error>
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "";
 }
 
 /// What a shell command did: its exit code (-1 if it did not exit normally) and its stdout.

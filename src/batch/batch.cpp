@@ -173,16 +173,21 @@ OutputDirectoryLock LockBatchOutput(const std::filesystem::path& dir) {
   return OutputDirectoryLock(dir);
 }
 
+std::optional<OutputDirectoryLock> LockUnlessHeld(const OutputDirectoryLock* held,
+                                                  const std::filesystem::path& dir,
+                                                  const char* who) {
+  if (!held) return LockBatchOutput(dir);
+  if (held->directory() != dir)
+    throw std::logic_error(fmt::format("{}: the lock given is on {}, not on {}", who,
+                                       held->directory().string(), dir.string()));
+  return std::nullopt;
+}
+
 BatchOutcome RunBatch(const RouteSet& set, const std::filesystem::path& base_dir,
                       const CandidateEvaluator& evaluate, const BatchOptions& options) {
   const std::filesystem::path& dir = options.out_dir;
   // The lock first: the resume read, the repair and every write below assume one writer.
-  std::optional<OutputDirectoryLock> own_lock;
-  if (!options.lock)
-    own_lock.emplace(LockBatchOutput(dir));
-  else if (options.lock->directory() != dir)
-    throw std::logic_error(fmt::format("RunBatch: the lock given is on {}, not on --out {}",
-                                       options.lock->directory().string(), dir.string()));
+  const std::optional<OutputDirectoryLock> own_lock = LockUnlessHeld(options.lock, dir, "RunBatch");
   const std::filesystem::path results_path = dir / "results.jsonl";
   ResultsFile results(results_path, options.resume, options.notice);
   std::map<std::string, BatchRow>& done = results.rows();

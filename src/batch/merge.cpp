@@ -89,12 +89,8 @@ MergeOutcome MergeBatchShards(const RouteSet& set, const std::string& routes,
   const fs::path& out = options.out_dir;
   if (options.shard_dirs.empty())
     throw InputError::Detail("SHARD_DIR", "", "at least one shard directory is required");
-  std::optional<OutputDirectoryLock> own_lock;
-  if (!options.lock)
-    own_lock.emplace(LockBatchOutput(out));
-  else if (options.lock->directory() != out)
-    throw std::logic_error(fmt::format("MergeBatchShards: the lock given is on {}, not on {}",
-                                       options.lock->directory().string(), out.string()));
+  const std::optional<OutputDirectoryLock> own_lock =
+      LockUnlessHeld(options.lock, out, "MergeBatchShards");
   // The directories: each a directory, none given twice, none the output.
   for (std::size_t d = 0; d < options.shard_dirs.size(); ++d) {
     const fs::path& dir = options.shard_dirs[d];

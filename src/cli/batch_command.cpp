@@ -7,6 +7,7 @@
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/progress.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 #include "option_checks.hpp"
 
 namespace acsroute::cli {
@@ -71,13 +72,7 @@ int RunBatch(const BatchOptions& opt) {
       "batch: {} candidates ({} computed, {} resumed): {} feasible, {} infeasible, {} "
       "geometry, {} errors\n",
       r.rows.size(), r.computed, r.resumed, r.feasible, r.infeasible, r.geometry, r.errors);
-  WriteBatchReport(r, BatchReportInfo{opt.routes, opt.base, bo.shard}, bo.out_dir);
-  fmt::print("wrote {}, {}, {}, {}\n", (bo.out_dir / "results.jsonl").string(),
-             (bo.out_dir / "summary.csv").string(), (bo.out_dir / "batch-report.html").string(),
-             (bo.out_dir / "batch-report.md").string());
-  if (r.errors > 0) return kBadInput;
-  if (r.infeasible + r.geometry > 0) return kInfeasible;
-  return kOk;
+  return FinishBatchOutputs(r, BatchReportInfo{opt.routes, opt.base, bo.shard}, bo.out_dir);
 }
 
 }  // namespace acsroute::cli

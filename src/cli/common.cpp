@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "commands.hpp"
+
 namespace acsroute::cli {
 
 void AddScenarioAndJson(CLI::App& app, std::string& scenario, bool& json, const std::string& what) {
@@ -15,6 +17,17 @@ void PrintJsonOrSummary(bool json, const std::function<nlohmann::json()>& make_j
     fmt::print("{}\n", make_json().dump(2));
   else
     fmt::print("{}", RenderText(make_summary()));
+}
+
+int FinishBatchOutputs(const BatchOutcome& outcome, const BatchReportInfo& info,
+                       const std::filesystem::path& out) {
+  WriteBatchReport(outcome, info, out);
+  fmt::print("wrote {}, {}, {}, {}\n", (out / "results.jsonl").string(),
+             (out / "summary.csv").string(), (out / "batch-report.html").string(),
+             (out / "batch-report.md").string());
+  if (outcome.errors > 0) return kBadInput;
+  if (outcome.infeasible + outcome.geometry > 0) return kInfeasible;
+  return kOk;
 }
 
 }  // namespace acsroute::cli

@@ -1,12 +1,16 @@
 #pragma once
-// What the one-scenario commands (reference, check, simulate, tune, run) share: the SCENARIO
-// argument with --json, and printing either the JSON or the terminal summary.
+// What the commands share: for the one-scenario commands (reference, check, simulate, tune, run)
+// the SCENARIO argument with --json and printing the JSON or the terminal summary; for batch and
+// merge the end of the run.
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "acsroute/batch/batch.hpp"
+#include "acsroute/batch/batch_report.hpp"
 #include "acsroute/report/report.hpp"
 
 namespace acsroute::cli {
@@ -19,5 +23,11 @@ void AddScenarioAndJson(CLI::App& app, std::string& scenario, bool& json, const 
 /// Only the chosen one is built.
 void PrintJsonOrSummary(bool json, const std::function<nlohmann::json()>& make_json,
                         const std::function<ReportDocument()>& make_summary);
+
+/// The end of `batch` and `merge`: writes the batch report into `out` (WriteBatchReport), prints
+/// the four files written, and returns the exit code of the rows (2 if any is an error row, else
+/// 1 if any is infeasible or a geometry failure, else 0).
+int FinishBatchOutputs(const BatchOutcome& outcome, const BatchReportInfo& info,
+                       const std::filesystem::path& out);
 
 }  // namespace acsroute::cli

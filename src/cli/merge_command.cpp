@@ -6,6 +6,7 @@
 #include "acsroute/batch/batch_report.hpp"
 #include "acsroute/batch/merge.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 
 namespace acsroute::cli {
 
@@ -41,14 +42,8 @@ int RunMerge(const MergeOptions& opt) {
       "geometry, {} errors\n",
       b.rows.size(), set.candidates.size(), opt.shard_dirs.size(), b.feasible, b.infeasible,
       b.geometry, b.errors);
-  WriteBatchReport(b, BatchReportInfo{opt.routes, opt.base, Shard{}}, mo.out_dir);
-  fmt::print("wrote {}, {}, {}, {}\n", (mo.out_dir / "results.jsonl").string(),
-             (mo.out_dir / "summary.csv").string(), (mo.out_dir / "batch-report.html").string(),
-             (mo.out_dir / "batch-report.md").string());
   // As the unsharded batch would exit: the grep convention over the merged rows.
-  if (b.errors > 0) return kBadInput;
-  if (b.infeasible + b.geometry > 0) return kInfeasible;
-  return kOk;
+  return FinishBatchOutputs(b, BatchReportInfo{opt.routes, opt.base, Shard{}}, mo.out_dir);
 }
 
 }  // namespace acsroute::cli

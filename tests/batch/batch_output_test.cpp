@@ -35,6 +35,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test_util::ErrorOf;
 using test_util::ReadText;
 using test_util::TempDir;
 
@@ -91,15 +92,6 @@ const Reference& Uninterrupted() {
   return ref;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(ResultsFile, ResumeDropsAnIncompleteLastLineWithANotice) {
   const std::string& ref = Uninterrupted().results;
   const std::vector<std::size_t> ends = LineEnds(ref);
@@ -148,7 +140,9 @@ TEST(ResultsFile, ResumeDropsALastLineThatDoesNotReadButNotAnEarlierOne) {
   const std::string middle = ref.substr(0, ends[0]) + "{\"id\": \n" + ref.substr(ends[1]);
   WriteText(p, middle);
   EXPECT_THROW(ResultsFile(p, true), InputError);
-  EXPECT_EQ(ErrorOf([&] { ResultsFile(p, true); }).rfind(p.string() + ":line 2: invalid JSON", 0),
+  EXPECT_EQ(ErrorOf<std::exception>([&] {
+              ResultsFile(p, true);
+            }).rfind(p.string() + ":line 2: invalid JSON", 0),
             0u);
   EXPECT_EQ(ReadText(p), middle);
   // Valid JSON that is not a result row, as the last line, is dropped too (a power cut that left
@@ -168,21 +162,21 @@ TEST(ResultsFile, WithoutResumeAnExistingFileOrASymlinkIsRefused) {
   TempDir d("results_exists");
   const fs::path p = d.path / "results.jsonl";
   WriteText(p, "");
-  EXPECT_EQ(ErrorOf([&] { ResultsFile(p, false); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { ResultsFile(p, false); }),
             p.string() + ": already exists: pass --resume to continue it, or choose another --out");
   // A planted link is never appended through, with or without --resume.
   fs::remove(p);
   const fs::path victim = d.path / "victim";
   WriteText(victim, "precious");
   fs::create_symlink(victim, p);
-  EXPECT_NE(ErrorOf([&] { ResultsFile(p, false); }), "");
-  EXPECT_EQ(ErrorOf([&] { ResultsFile(p, true); }),
+  EXPECT_NE(ErrorOf<std::exception>([&] { ResultsFile(p, false); }), "");
+  EXPECT_EQ(ErrorOf<std::exception>([&] { ResultsFile(p, true); }),
             p.string() + ": cannot open file for writing: Too many levels of symbolic links");
   EXPECT_EQ(ReadText(victim), "precious");
   // Nor is a FIFO read (it would block) or written.
   fs::remove(p);
   ASSERT_EQ(::mkfifo(p.c_str(), 0644), 0);
-  EXPECT_EQ(ErrorOf([&] { ResultsFile(p, true); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { ResultsFile(p, true); }),
             p.string() + ": cannot open file for writing: not a regular file");
 }
 
@@ -213,8 +207,9 @@ TEST(BatchRun, ADiskFullStopsAtTheFirstFailedWriteAndResumeCompletesTheRun) {
   // The limit falls in the middle of the third line: its write is short, then fails.
   const std::size_t limit = ends[1] + (ends[2] - ends[1]) / 2;
   std::string error;
-  WithFileSizeLimit(
-      limit, [&] { error = ErrorOf([&] { RunBatch(Set(), kSrc, counting, OneThread(d.path)); }); });
+  WithFileSizeLimit(limit, [&] {
+    error = ErrorOf<std::exception>([&] { RunBatch(Set(), kSrc, counting, OneThread(d.path)); });
+  });
   const fs::path results = d.path / "results.jsonl";
   EXPECT_EQ(error, results.string() +
                        ": write failed: File too large; the file ends at its last complete line "
@@ -249,7 +244,7 @@ TEST(BatchRun, ADiskFullWithTwoThreadsLeavesOnlyCompleteLinesOfTheRun) {
   o.threads = 2;
   std::string error;
   WithFileSizeLimit(ends[1] + 100, [&] {
-    error = ErrorOf([&] { RunBatch(Set(), kSrc, CheckOnlyEvaluator(), o); });
+    error = ErrorOf<std::exception>([&] { RunBatch(Set(), kSrc, CheckOnlyEvaluator(), o); });
   });
   EXPECT_EQ(error.rfind((d.path / "results.jsonl").string() + ": write failed: File too large", 0),
             0u)
@@ -317,7 +312,7 @@ TEST(BatchRun, AFailedReportWriteStopsTheBatchWithoutRecordingTheCandidate) {
     if (c.id == "l500") row.write_failure = "out/reports/l500.html: write failed: disk full";
     return row;
   };
-  EXPECT_EQ(ErrorOf([&] { RunBatch(Set(), kSrc, failing, OneThread(d.path)); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { RunBatch(Set(), kSrc, failing, OneThread(d.path)); }),
             "out/reports/l500.html: write failed: disk full; the batch stopped before recording "
             "this candidate: run again with --resume to continue");
   EXPECT_EQ(ReadText(d.path / "results.jsonl"), ref.results.substr(0, ends[0]));
@@ -335,7 +330,7 @@ TEST(BatchRun, PipelineEvaluatorReportsAFailedReportWriteAsTheRunsFailure) {
   PipelineOptions po;
   po.force_tune = true;
   const CandidateEvaluator evaluate = PipelineEvaluator(po, reports);
-  EXPECT_EQ(ErrorOf([&] { RunBatch(set, kSrc, evaluate, OneThread(d.path)); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { RunBatch(set, kSrc, evaluate, OneThread(d.path)); }),
             (reports / "l1000.html").string() +
                 ": cannot open file for writing: No such file or directory; the batch stopped "
                 "before recording this candidate: run again with --resume to continue");
@@ -353,14 +348,15 @@ TEST(BatchRun, ALockedOutputDirectoryIsRefusedBeforeAnyWrite) {
   std::string error;
   {
     const OutputDirectoryLock held(d.path);
-    error = ErrorOf([&] { RunBatch(Set(), kSrc, CheckOnlyEvaluator(), OneThread(d.path)); });
+    error = ErrorOf<std::exception>(
+        [&] { RunBatch(Set(), kSrc, CheckOnlyEvaluator(), OneThread(d.path)); });
     EXPECT_FALSE(fs::exists(d.path / "results.jsonl"));
   }
   EXPECT_EQ(error, d.path.string() + " is in use by another acsroute process (pid " +
                        std::to_string(::getpid()) + ")");
   // Released with its holder, and RunBatch's own released when it returns.
   RunBatch(Set(), kSrc, CheckOnlyEvaluator(), OneThread(d.path));
-  EXPECT_EQ(ErrorOf([&] { OutputDirectoryLock{d.path}; }), "");
+  EXPECT_EQ(ErrorOf<std::exception>([&] { OutputDirectoryLock{d.path}; }), "");
   // A caller that holds the lock across its own writes (the CLI) passes it in.
   const OutputDirectoryLock held = LockBatchOutput(d.path / "new");
   BatchOptions o = OneThread(d.path / "new");

@@ -33,15 +33,9 @@ const std::string kSrc = ACSROUTE_SOURCE_DIR;
 
 json Base() { return ReadJsonFile(kSrc + "/scenarios/paper-l1000.json"); }
 
+using test_util::Lines;
 using test_util::ReadText;
 using test_util::TempDir;
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
 
 // Short spans (60 s of the paper span) keep the pipeline fast in tests.
 const char* kShortSet =

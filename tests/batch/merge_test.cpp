@@ -21,14 +21,19 @@
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/json_reader.hpp"
 #include "acsroute/io/output_lock.hpp"
+#include "batch/merge_fixtures.hpp"
 #include "test_util.hpp"
 
 namespace acsroute {
 namespace {
 
 namespace fs = std::filesystem;
+using test_util::ByIndex;
+using test_util::ErrorOf;
+using test_util::Lines;
 using test_util::ReadText;
 using test_util::TempDir;
+using test_util::WithoutRunLines;
 
 const std::string kSrc = ACSROUTE_SOURCE_DIR;
 
@@ -51,45 +56,8 @@ RouteSet Set() {
   return ParseRouteSet(kSet, kRoutes, ReadJsonFile(kSrc + "/scenarios/paper-l1000.json"));
 }
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
 void WriteText(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
-}
-
-// results.jsonl lines ordered by their "index".
-std::vector<std::string> ByIndex(const std::string& text) {
-  std::vector<std::string> lines = Lines(text);
-  std::sort(lines.begin(), lines.end(), [](const std::string& a, const std::string& b) {
-    return nlohmann::json::parse(a).at("index").get<std::size_t>() <
-           nlohmann::json::parse(b).at("index").get<std::size_t>();
-  });
-  return lines;
-}
-
-// A report without the lines that name how the rows came about (this run's counts, the shard
-// directories): what else differs between a merge and the unsharded run is a fault.
-std::string WithoutRunLines(const std::string& report) {
-  static const std::regex run_line(
-      "(computed in this run|taken from results\\.jsonl|merged from|missing \\(in no shard)");
-  std::string out;
-  for (const std::string& l : Lines(report))
-    if (!std::regex_search(l, run_line)) out += l + "\n";
-  return out;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // The unsharded run and three shards of the set, in d/all and d/shard-0..2.
@@ -163,7 +131,7 @@ TEST(MergeShards, ADuplicateAcrossOrWithinShardsIsRefusedNamingBothLines) {
   WriteText(run.Results(1), shard1 + shard0[0] + "\n");
   const std::string id = nlohmann::json::parse(shard0[0]).at("id");
   const std::size_t index = nlohmann::json::parse(shard0[0]).at("index");
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
             fmt::format("{}:line 3: index: candidate {} (id \"{}\") is also at {}:line 1",
                         run.Results(1).string(), index, id, run.Results(0).string()));
   EXPECT_THROW(MergeBatchShards(run.set, kRoutes, run.Options()), InputError);
@@ -171,7 +139,7 @@ TEST(MergeShards, ADuplicateAcrossOrWithinShardsIsRefusedNamingBothLines) {
   // Twice in one shard.
   WriteText(run.Results(1), shard1);
   WriteText(run.Results(0), shard0[0] + "\n" + shard0[1] + "\n" + shard0[0] + "\n");
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
             fmt::format("{}:line 3: index: candidate {} (id \"{}\") is also at {}:line 1",
                         run.Results(0).string(), index, id, run.Results(0).string()));
 }
@@ -184,19 +152,19 @@ TEST(MergeShards, LinesOfAnotherSetAreRefusedNamingTheLine) {
   ASSERT_EQ(row.at("index"), 2);
   row["id"] = "other";
   WriteText(run.Results(2), row.dump() + "\n");
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
             run.Results(2).string() +
                 ":line 1: id: expected \"momentum\", the id of candidate 2 of r.jsonl, found "
                 "\"other\"");
   row["id"] = "momentum";
   row["index"] = 7;
   WriteText(run.Results(2), row.dump() + "\n");
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
             run.Results(2).string() +
                 ":line 1: index: expected the index of a candidate of r.jsonl (0 to 6), found 7");
   // A bad line that is not the last: as for --resume, the file and line are named.
   WriteText(run.Results(2), "{\"id\": 3}\n" + shard2);
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, run.Options()); }),
             run.Results(2).string() + ":line 1: id: expected a string or null, found a number 3");
 }
 
@@ -209,7 +177,8 @@ TEST(MergeShards, MissingCandidatesAreRefusedNamingTheShardThatLacksThem) {
   std::vector<std::string> notes;
   MergeOptions o = run.Options();
   o.notice = [&](const std::string& m) { notes.push_back(m); };
-  const std::string message = ErrorOf([&] { MergeBatchShards(run.set, kRoutes, o); });
+  const std::string message =
+      ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, o); });
   EXPECT_EQ(message,
             "1 of 7 candidates of r.jsonl are missing from the shard directories\n  " +
                 run.shards[1].string() +
@@ -225,7 +194,7 @@ TEST(MergeShards, MissingCandidatesAreRefusedNamingTheShardThatLacksThem) {
   // A shard whose run wrote nothing: told by the remainder the others leave.
   WriteText(run.Results(1), shard1[0] + "\n" + shard1[1] + "\n");
   WriteText(run.Results(2), "");
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, run.Options()); })
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, run.Options()); })
                 .rfind("2 of 7 candidates of r.jsonl are missing from the shard directories\n  " +
                            run.shards[2].string() +
                            " (shard 2/3) lacks index 2 (id \"momentum\"), index 5 (id "
@@ -269,32 +238,32 @@ TEST(MergeShards, APartialMergeResumedByTheBatchGivesTheUnshardedRun) {
 TEST(MergeShards, TheOutputAndTheShardDirectoriesAreChecked) {
   const ShardedRun run;
   MergeOptions o = run.Options("all");  // holds the unsharded run's results.jsonl
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, o); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, o); }),
             (run.d.path / "all" / "results.jsonl").string() +
                 ": already exists: merge into a new --out directory (or remove it)");
   o = run.Options("shard-1");
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, o); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, o); }),
             run.shards[1].string() + ": is the --out directory: merge into a directory of its own");
   o = run.Options();
   o.shard_dirs.push_back(run.d.path / "shard-0" / ".");
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, o); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, o); }),
             (run.d.path / "shard-0" / ".").string() + ": given twice (also as " +
                 run.shards[0].string() + ")");
   o = run.Options();
   o.shard_dirs.push_back(run.d.path / "no-such-shard");
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, o); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, o); }),
             (run.d.path / "no-such-shard").string() +
                 ": not a directory (expected a shard's batch --out directory)");
   fs::create_directories(run.d.path / "empty");
   o.shard_dirs.back() = run.d.path / "empty";
-  EXPECT_EQ(ErrorOf([&] { MergeBatchShards(run.set, kRoutes, o); }),
+  EXPECT_EQ(ErrorOf<std::exception>([&] { MergeBatchShards(run.set, kRoutes, o); }),
             (run.d.path / "empty" / "results.jsonl").string() +
                 ": cannot open file: No such file or directory");
   // A shard whose batch still runs (holds its lock) is refused.
   o = run.Options();
   {
     const OutputDirectoryLock busy(run.shards[2]);
-    EXPECT_NE(ErrorOf([&] {
+    EXPECT_NE(ErrorOf<std::exception>([&] {
                 MergeBatchShards(run.set, kRoutes, o);
               }).find(run.shards[2].string() + " is in use by another acsroute process"),
               std::string::npos);

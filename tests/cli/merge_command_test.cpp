@@ -13,47 +13,24 @@
 #include <string>
 #include <vector>
 
+#include "batch/merge_fixtures.hpp"
 #include "cli_runner.hpp"
 #include "test_util.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using acsroute::test_util::ByIndex;
+using acsroute::test_util::Lines;
 using acsroute::test_util::ReadText;
 using acsroute::test_util::TempDir;
+using acsroute::test_util::WithoutRunLines;
 using acsroute::testing::RunCli;
 using acsroute::testing::RunResult;
 
 const std::string kSrc = ACSROUTE_SOURCE_DIR;
 const std::string kSet =
     kSrc + "/scenarios/batch-example.jsonl --base " + kSrc + "/scenarios/paper-l1000.json";
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
-std::vector<std::string> ByIndex(const std::string& text) {
-  std::vector<std::string> lines = Lines(text);
-  std::sort(lines.begin(), lines.end(), [](const std::string& a, const std::string& b) {
-    return nlohmann::json::parse(a).at("index").get<std::size_t>() <
-           nlohmann::json::parse(b).at("index").get<std::size_t>();
-  });
-  return lines;
-}
-
-// The report without the lines saying how its rows came about (this run's counts; the shard
-// directories merged).
-std::string WithoutRunLines(const std::string& report) {
-  static const std::regex run_line(
-      "(computed in this run|taken from results\\.jsonl|merged from|missing \\(in no shard)");
-  std::string out;
-  for (const std::string& l : Lines(report))
-    if (!std::regex_search(l, run_line)) out += l + "\n";
-  return out;
-}
 
 // The example screened unsharded (d/all) and in three shards (d/shard-0..2). The set has a
 // malformed candidate, so each run that holds it exits 2 like the whole one.

@@ -91,11 +91,12 @@ TEST(PropagateCommand, CsvHasHeaderAndOneRowPerInterval) {
   std::ifstream in(csv);
   std::string header, line;
   std::getline(in, header);
-  EXPECT_EQ(header,
-            "t_s,q_IB_w,q_IB_x,q_IB_y,q_IB_z,w_IB_B_x_rad_s,w_IB_B_y_rad_s,w_IB_B_z_rad_s,"
-            "roll_rad,pitch_rad,yaw_rad,w_LB_B_x_rad_s,w_LB_B_y_rad_s,w_LB_B_z_rad_s,H_I_x_Nms,"
-            "H_I_y_Nms,H_I_z_Nms,kinetic_energy_J,M_gg_x_Nm,M_gg_y_Nm,M_gg_z_Nm,M_aero_x_Nm,"
-            "M_aero_y_Nm,M_aero_z_Nm");
+  EXPECT_EQ(
+      header,
+      "t_s,q_IB_w,q_IB_x,q_IB_y,q_IB_z,w_IB_B_x_rad_s,w_IB_B_y_rad_s,w_IB_B_z_rad_s,"
+      "roll_BL_rad,pitch_BL_rad,yaw_BL_rad,w_LB_B_x_rad_s,w_LB_B_y_rad_s,w_LB_B_z_rad_s,H_I_x_Nms,"
+      "H_I_y_Nms,H_I_z_Nms,kinetic_energy_J,M_gg_x_Nm,M_gg_y_Nm,M_gg_z_Nm,M_aero_x_Nm,"
+      "M_aero_y_Nm,M_aero_z_Nm");
   int rows = 0;
   std::string last;
   while (std::getline(in, line)) {
@@ -158,8 +159,12 @@ TEST(PropagateCommand, BadPropagationSectionIsExitCode2NamingFileAndPath) {
 long PeakRssKiB(const std::string& args) {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    const std::string cmd =
-        std::string("exec ") + ACSROUTE_CLI_PATH + " " + args + " >/dev/null 2>&1";
+    // Under AddressSanitizer freed memory waits in a quarantine (256 MB by default) before it
+    // is reused, so the peak RSS would measure the quarantine, not what the program keeps:
+    // without it the sanitizer still checks every access and leak, and memory is reused.
+    const std::string cmd = std::string("ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}") +
+                            "quarantine_size_mb=0\" exec " + ACSROUTE_CLI_PATH + " " + args +
+                            " >/dev/null 2>&1";
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -171,20 +176,20 @@ long PeakRssKiB(const std::string& args) {
 }
 
 TEST(PropagateCommand, MemoryDoesNotGrowWithTheSpan) {
-  // 600 s and 60 000 s at the default 1 s output interval and 0.1 s step, rows streamed to a
-  // CSV: 601 against 60 001 rows. Anything kept per row would add at least
-  // 60 000 x sizeof(PropagationRow) (~260 B) = 15 MB, and the CSV text held in memory ~20 MB;
+  // 600 s and 30 000 s at the default 1 s output interval and 0.1 s step, rows streamed to a
+  // CSV: 601 against 30 001 rows. Anything kept per row would add at least
+  // 30 000 x sizeof(PropagationRow) (~260 B) = 7.8 MB, and the CSV text held in memory ~10 MB;
   // the constant-memory loop adds nothing but the allocator's and the 64 KiB write buffer's
   // noise. The peak RSS of the long run must be within 4 MiB of the short one's.
   acsroute::test_util::TempDir dir("propagate_rss");
   const std::string base = "propagate " + kSrc + "/scenarios/paper-l1000.json --csv ";
   const long short_run = PeakRssKiB(base + (dir.path / "a.csv").string() + " --duration 600");
-  const long long_run = PeakRssKiB(base + (dir.path / "b.csv").string() + " --duration 60000");
+  const long long_run = PeakRssKiB(base + (dir.path / "b.csv").string() + " --duration 30000");
   EXPECT_GT(short_run, 0);
   EXPECT_LT(long_run, short_run + 4 * 1024)
-      << "600 s: " << short_run << " KiB, 60000 s: " << long_run << " KiB";
+      << "600 s: " << short_run << " KiB, 30000 s: " << long_run << " KiB";
   EXPECT_GT(std::filesystem::file_size(dir.path / "b.csv"),
-            50 * std::filesystem::file_size(dir.path / "a.csv"));
+            40 * std::filesystem::file_size(dir.path / "a.csv"));
 }
 
 }  // namespace

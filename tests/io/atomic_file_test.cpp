@@ -24,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using test_util::ErrorOf;
 using test_util::ReadText;
 using test_util::TempDir;
 
@@ -33,15 +34,6 @@ std::vector<std::string> Entries(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
   std::sort(out.begin(), out.end());
   return out;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(AtomicFile, WholeContentReplacesTheFileAndLeavesNoTemporary) {

@@ -21,17 +21,9 @@ namespace acsroute {
 namespace {
 
 namespace fs = std::filesystem;
+using test_util::ErrorOf;
 using test_util::ReadText;
 using test_util::TempDir;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(OutputDirectoryLock, OneHolderAtATimeAndTheRefusedOneIsToldItsPid) {
   TempDir d("lock_one");

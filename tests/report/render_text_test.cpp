@@ -7,16 +7,12 @@
 #include <vector>
 
 #include "acsroute/report/report.hpp"
+#include "test_util.hpp"
 
 namespace acsroute {
 namespace {
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
+using test_util::Lines;
 
 ReportDocument OneSection(ReportBlock block) {
   ReportDocument d;

@@ -292,6 +292,13 @@ void TallyBatchOutcome(BatchOutcome& outcome);
 /// Throws InputError "DIR: cannot create the output directory", else as OutputDirectoryLock.
 OutputDirectoryLock LockBatchOutput(const std::filesystem::path& dir);
 
+/// The lock a writer into `dir` needs: none when the caller's `held` lock is on `dir` already,
+/// else a new one (LockBatchOutput). `who` names the caller in the std::logic_error thrown when
+/// `held` is on another directory.
+std::optional<OutputDirectoryLock> LockUnlessHeld(const OutputDirectoryLock* held,
+                                                  const std::filesystem::path& dir,
+                                                  const char* who);
+
 /// Runs the batch: locks DIR (LockBatchOutput, unless options.lock holds it already: a second
 /// writer is refused), selects the shard, opens DIR/results.jsonl (ResultsFile: refused if
 /// it exists without `resume`; read and its torn tail repaired with it), evaluates the rest with
