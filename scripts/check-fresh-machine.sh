@@ -109,6 +109,9 @@ git -C "$root/root/acsroute" checkout -q "$commit"
 
 bind proc /proc -t proc
 bind sysfs /sys -t sysfs
+# A real machine has its cgroup filesystem under /sys/fs/cgroup (slurmd needs it); a fresh
+# sysfs mount has none, so the host's is bound in, with its submounts (unmounted lazily).
+if mountpoint -q /sys/fs/cgroup; then bind /sys/fs/cgroup /sys/fs/cgroup --rbind; fi
 bind /dev /dev --bind
 bind devpts /dev/pts -t devpts
 bind tmpfs /dev/shm -t tmpfs
