@@ -31,7 +31,10 @@ int RunTune(const TuneOptions& opt) {
   if (!out.empty() && !out.parent_path().empty() &&
       !std::filesystem::is_directory(out.parent_path()))
     throw InputError::Detail(opt.write_gains, "--write-gains", "the directory does not exist");
-  const Scenario sc = LoadScenario(opt.scenario);
+  // The document is read once: --write-gains writes the very document that was tuned.
+  const std::filesystem::path scenario_dir = std::filesystem::path(opt.scenario).parent_path();
+  const nlohmann::json doc = ReadJsonFile(opt.scenario);
+  const Scenario sc = ParseScenario(doc, opt.scenario, scenario_dir);
   PipelineOptions po;
   po.force_tune = true;  // tune designs gains even when the scenario has some
   po.confirm = !opt.no_confirm;
@@ -49,11 +52,10 @@ int RunTune(const TuneOptions& opt) {
                  opt.write_gains, r.tuning ? r.tuning->verdict : VerdictName(r.verdict));
       return kInfeasible;
     }
-    WriteFileAtomic(
-        out, ScenarioWithGains(ReadJsonFile(opt.scenario), r.tuning->k_a, r.tuning->k_omega,
-                               std::filesystem::path(opt.scenario).parent_path(), out.parent_path())
-                     .dump(2) +
-                 "\n");
+    WriteFileAtomic(out, ScenarioWithGains(doc, r.tuning->k_a, r.tuning->k_omega, scenario_dir,
+                                           out.parent_path())
+                                 .dump(2) +
+                             "\n");
     if (!opt.json) fmt::print(stderr, "wrote {}\n", opt.write_gains);
   }
   return r.verdict == Verdict::kFeasible ? kOk : kInfeasible;
