@@ -25,10 +25,13 @@ include(GNUInstallDirs)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 # ERFA (liberfa-dev): time scales and the Earth's orientation of dated scenarios (issue 13).
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
+# OpenSSL's libcrypto (libssl-dev): the SHA-256 of input files that reports carry (issue 16).
+pkg_check_modules(LIBCRYPTO REQUIRED IMPORTED_TARGET libcrypto)
 # Fail now, naming the Debian package, if a library a dependency names is missing (issue 10).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DependencyGuard.cmake)
 acsroute_require_pkg_libraries(IPOPT ipopt)
 acsroute_require_pkg_libraries(ERFA erfa)
+acsroute_require_pkg_libraries(LIBCRYPTO libcrypto)
 acsroute_require_target_files(NLopt::nlopt fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11
                               Eigen3::Eigen OpenMP::OpenMP_CXX)
 
@@ -82,6 +85,10 @@ target_link_libraries(acsroute_models PRIVATE PkgConfig::ERFA)
 # Ipopt's and NLopt's headers stay inside src/analysis/tuning*.cpp.
 target_link_libraries(acsroute_analysis PRIVATE NLopt::nlopt PkgConfig::IPOPT)
 target_link_libraries(acsroute_io PUBLIC nlohmann_json::nlohmann_json)
+# OpenSSL's header stays inside src/io/provenance.cpp; the version string is compiled in there.
+target_link_libraries(acsroute_io PRIVATE PkgConfig::LIBCRYPTO)
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/io/provenance.cpp APPEND PROPERTY
+             COMPILE_DEFINITIONS ACSROUTE_VERSION_STRING="${PROJECT_VERSION}")
 # Parallel batch runs and gain tables (docs/batch.md): GCC's libgomp, part of the toolchain.
 target_link_libraries(acsroute_batch PRIVATE OpenMP::OpenMP_CXX)
 

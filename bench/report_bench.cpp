@@ -52,7 +52,7 @@ void BM_RenderHtmlReport(benchmark::State& state) {
   d.verdict_status = acsroute::ReportStatus::kOk;
   acsroute::ReportSection checks{"checks", "Checks", {}};
   acsroute::ReportTable t{
-      "checks", {"check", "value", "limit", "unit", "margin", "passed"}, {}, {}};
+      "checks", {"check", "value", "limit", "unit", "margin", "passed"}, {}, {}, {}};
   for (int i = 0; i < 12; ++i) {
     t.rows.push_back({"torque_x", "1.234e-4", "0.001", "N m", "+710%", "yes"});
     t.row_status.push_back(acsroute::ReportStatus::kOk);

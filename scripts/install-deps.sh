@@ -20,6 +20,8 @@ packages=(
   # python3-sgp4 is the independent SGP4 the committed test vectors come from (the test that
   # regenerates them runs it).
   liberfa-dev python3-sgp4
+  # Reports carry the SHA-256 of their input files (issue 16): OpenSSL's libcrypto.
+  libssl-dev
   # The clang sanitizer build and the fuzzers (issue 12, scripts/test.sh, scripts/fuzz.sh): clang
   # itself; libclang-rt-14-dev, clang's sanitizer and libFuzzer runtimes (only recommended by
   # clang); libomp-14-dev, LLVM's OpenMP runtime, which clang's -fopenmp links (g++ uses libgomp).

@@ -281,7 +281,7 @@ cmp "$work/local-sorted.jsonl" "$merged/results.jsonl" ||
   fail "merged results.jsonl differs from the local run's sorted by index"
 cmp "$work/local/summary.csv" "$merged/summary.csv" ||
   fail "merged summary.csv differs from the local run's"
-run_lines='computed in this run|taken from results\.jsonl|merged from|missing \(in no shard'
+run_lines='computed in this run|taken from results\.jsonl|merged from|missing \(in no shard|Made by acsroute'
 for r in batch-report.md batch-report.html; do
   grep -Eq "merged from.*4 shard directories" "$merged/$r" || fail "$r does not name the 4 shards"
   diff <(grep -Ev "$run_lines" "$work/local/$r") <(grep -Ev "$run_lines" "$merged/$r") >&2 ||

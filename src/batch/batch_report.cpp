@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "acsroute/io/provenance.hpp"
+
 namespace acsroute {
 
 namespace {
@@ -26,6 +28,8 @@ ReportDocument BuildBatchReport(const BatchOutcome& o, const BatchReportInfo& in
   doc.title = "Batch feasibility report";
   doc.subtitle =
       info.base.empty() ? info.routes : fmt::format("{} over {}", info.routes, info.base);
+  doc.provenance = ProvenanceLine({{"route set", info.routes, info.routes_sha256},
+                                   {"base scenario", info.base, info.base_sha256}});
   std::size_t marginal = 0;
   for (const BatchRow& r : o.rows)
     if (RowStatus(r) == ReportStatus::kWarn) ++marginal;
@@ -105,7 +109,7 @@ ReportDocument BuildBatchReport(const BatchOutcome& o, const BatchReportInfo& in
   cands.blocks.emplace_back(std::move(t));
   doc.sections.push_back(std::move(cands));
   doc.footer =
-      "acsroute 0.1.0, acsroute batch; results.jsonl and summary.csv hold the same rows "
+      "acsroute batch; results.jsonl and summary.csv hold the same rows "
       "with full precision";
   return doc;
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <optional>
 #include <utility>
 #include <variant>
@@ -16,6 +17,7 @@
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/json_number.hpp"
 #include "acsroute/io/json_reader.hpp"
+#include "acsroute/io/provenance.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/math/work_limits.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
@@ -53,7 +55,8 @@ double Sweep::CellCount() const {
 std::size_t Sweep::cells() const { return static_cast<std::size_t>(CellCount()); }
 
 Sweep LoadSweep(const std::filesystem::path& path) {
-  const json doc = ReadJsonFile(path);
+  const std::string text = ReadTextFile(path);
+  const json doc = ParseJsonText(text, path.string());
   const std::string file = path.string();
   if (!doc.is_object()) throw InputError(file, "", "an object", DescribeJsonValue(doc));
   for (const auto& [k, v] : doc.items())
@@ -63,11 +66,15 @@ Sweep LoadSweep(const std::filesystem::path& path) {
                                "\"description\", \"limits\")");
   Sweep s;
   s.file = file;
+  s.sha256 = Sha256Hex(text);
   if (!doc.contains("base") || !doc["base"].is_string())
     throw InputError(file, "base", "the base scenario file name (a string)",
                      doc.contains("base") ? DescribeJsonValue(doc["base"]) : "nothing");
   const std::filesystem::path base = path.parent_path() / doc["base"].get<std::string>();
-  s.base = ReadJsonFile(base);
+  const std::string base_text = ReadTextFile(base);
+  s.base = ParseJsonText(base_text, base.string());
+  s.base_file = base.string();
+  s.base_sha256 = Sha256Hex(base_text);
   s.base_dir = base.parent_path();
   if (doc.contains("confirm")) {
     if (!doc["confirm"].is_boolean())
@@ -341,45 +348,137 @@ std::string GainTableCsv(const Sweep& sw, const std::vector<GainRow>& rows) {
   return out;
 }
 
+namespace {
+
+// The sweep axes the table groups by: the targets (one section per combination), then the
+// disturbance level (rows ordered by it within a section).
+bool IsTargetAxis(const std::string& name) {
+  return name == "max_displacement_m" || name == "max_image_velocity_error_m_s";
+}
+constexpr const char* kDisturbanceAxis = "safety_factor";
+
+// A readable column heading of an axis: the shorthand axes by meaning and unit, generic axes
+// (merge patches) by their own name.
+std::string AxisHeading(const std::string& name) {
+  if (name == "max_displacement_m") return "pointing target [m]";
+  if (name == "max_image_velocity_error_m_s") return "blur target [m/s]";
+  if (name == kDisturbanceAxis) return "disturbance safety factor";
+  if (name == "altitude_m") return "altitude [m]";
+  if (name == "max_torque_Nm") return "wheel max torque [N m]";
+  if (name == "control_rate_Hz") return "control rate [Hz]";
+  return name;
+}
+
+// The margin of a predicted bound against its target (target / predicted - 1) as a report
+// reads it. At the optimum of a binding target the margin is zero up to the solvers' stopping
+// tolerance, so |margin| <= kBindingMarginTolerance is "at target" (not a failure): the same
+// tolerance that marks a constraint active (analysis/tuning.cpp Binding: 1e-6).
+constexpr double kBindingMarginTolerance = 1e-6;
+std::string MarginCell(double margin) {
+  if (!std::isfinite(margin)) return "-";
+  if (std::abs(margin) <= kBindingMarginTolerance) return "at target";
+  return FormatMargin(margin);
+}
+
+}  // namespace
+
 ReportDocument GainTableDocument(const Sweep& sw, const std::vector<GainRow>& rows) {
   ReportDocument d;
   d.title = "Gain table: " + sw.file;
-  ReportSection s{"cells", "Cells", {}};
-  s.blocks.push_back(ReportParagraph{
-      fmt::format("{} cells{}.", rows.size(), sw.confirm ? ", each confirmed by simulation" : ""),
-      ReportStatus::kNone});
-  ReportTable t;
-  t.header = {"cell"};
-  for (const SweepAxis& a : sw.axes) t.header.push_back(a.name);
-  for (const char* h :
-       {"verdict", "k_a [N m]", "k_ω [N m s]", "ω_n [rad/s]", "ζ", "pred. disp. [m]",
-        "pred. dV2/dV3 [m/s]", "binding", "agree", "sim. disp. [m]", "sim. dV2/dV3 [m/s]", "note"})
-    t.header.emplace_back(h);
+  d.provenance = ProvenanceLine(
+      {{"sweep", sw.file, sw.sha256}, {"base scenario", sw.base_file, sw.base_sha256}});
+  std::vector<std::size_t> target_axes, other_axes;
+  std::optional<std::size_t> disturbance_axis;
+  for (std::size_t k = 0; k < sw.axes.size(); ++k) {
+    if (IsTargetAxis(sw.axes[k].name))
+      target_axes.push_back(k);
+    else if (sw.axes[k].name == kDisturbanceAxis)
+      disturbance_axis = k;
+    else
+      other_axes.push_back(k);
+  }
+  d.verdict =
+      fmt::format("{} cells{}; {} ran, {} with an error, {} with disagreeing solvers.", rows.size(),
+                  sw.confirm ? ", each confirmed by simulation" : "",
+                  std::count_if(rows.begin(), rows.end(), [](const GainRow& r) { return r.ok; }),
+                  std::count_if(rows.begin(), rows.end(), [](const GainRow& r) { return !r.ok; }),
+                  std::count_if(rows.begin(), rows.end(), [](const GainRow& r) {
+                    return r.ok && std::isfinite(r.k_a) && !r.solvers_agree;
+                  }));
+
+  // Sections: one per combination of the target axes' labels, in the order of first
+  // appearance (cell order); rows within by disturbance level (the axis's own order), then cell.
+  std::vector<std::string> group_keys;
+  std::map<std::string, std::vector<const GainRow*>> groups;
+  for (const GainRow& r : rows) {
+    std::string key;
+    for (std::size_t k : target_axes)
+      key += (key.empty() ? "" : ", ") + AxisHeading(sw.axes[k].name) + " " + r.labels[k];
+    if (!groups.count(key)) group_keys.push_back(key);
+    groups[key].push_back(&r);
+  }
+  const auto level = [&](const GainRow* r) -> std::size_t {
+    if (!disturbance_axis) return 0;
+    const auto& labels = sw.axes[*disturbance_axis].labels;
+    return static_cast<std::size_t>(
+        std::find(labels.begin(), labels.end(), r->labels[*disturbance_axis]) - labels.begin());
+  };
   auto g = [](double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-"); };
   auto range = [&](double lo, double hi) {
     return std::isfinite(lo) || std::isfinite(hi) ? g(lo) + "-" + g(hi) : std::string("-");
   };
-  for (const GainRow& r : rows) {
-    std::vector<std::string> row = {std::to_string(r.index)};
-    row.insert(row.end(), r.labels.begin(), r.labels.end());
-    const bool have_gains = r.ok && std::isfinite(r.k_a);
-    const std::string note = !r.error.empty() ? r.error
-                             : std::isfinite(r.sim_displacement) && !r.sim_within_bounds
-                                 ? "simulated above a bound"
-                                 : "";
-    for (std::string cell :
-         {r.ok ? r.verdict : std::string("error"), g(r.k_a), g(r.k_omega),
-          range(r.w_n_min, r.w_n_max), range(r.zeta_min, r.zeta_max), g(r.pred_displacement),
-          g(r.pred_dV_along) + " / " + g(r.pred_dV_cross), r.binding,
-          std::string(have_gains ? (r.solvers_agree ? "yes" : "NO") : "-"), g(r.sim_displacement),
-          g(r.sim_dV_along) + " / " + g(r.sim_dV_cross), note})
-      row.push_back(std::move(cell));
-    t.rows.push_back(std::move(row));
-    t.row_status.push_back(!r.ok || (have_gains && !r.solvers_agree) ? ReportStatus::kFail
-                                                                     : ReportStatus::kNone);
+  std::size_t n_group = 0;
+  for (const std::string& key : group_keys) {
+    std::vector<const GainRow*>& members = groups[key];
+    std::stable_sort(members.begin(), members.end(),
+                     [&](const GainRow* a, const GainRow* b) { return level(a) < level(b); });
+    ReportSection s{fmt::format("targets-{}", ++n_group),
+                    target_axes.empty() ? std::string("Cells (the base scenario's targets)")
+                                        : "Targets: " + key,
+                    {}};
+    ReportTable t;
+    t.header = {"cell"};
+    if (disturbance_axis) t.header.push_back(AxisHeading(kDisturbanceAxis));
+    for (std::size_t k : other_axes) t.header.push_back(AxisHeading(sw.axes[k].name));
+    for (const char* h :
+         {"verdict", "k_a [N m]", "k_ω [N m s]", "ω_n [rad/s]", "ζ", "predicted displacement [m]",
+          "displacement margin", "predicted dV along / across [m/s]", "blur margin", "binding",
+          "solvers agree", "simulated displacement [m]", "simulated dV along / across [m/s]",
+          "note"})
+      t.header.emplace_back(h);
+    for (const GainRow* rp : members) {
+      const GainRow& r = *rp;
+      std::vector<std::string> row = {std::to_string(r.index)};
+      if (disturbance_axis) row.push_back(r.labels[*disturbance_axis]);
+      for (std::size_t k : other_axes) row.push_back(r.labels[k]);
+      const bool have_gains = r.ok && std::isfinite(r.k_a);
+      const std::string note = !r.error.empty() ? r.error
+                               : std::isfinite(r.sim_displacement) && !r.sim_within_bounds
+                                   ? "simulated above a bound"
+                                   : "";
+      for (std::string cell :
+           {r.ok ? r.verdict : std::string("error"), g(r.k_a), g(r.k_omega),
+            range(r.w_n_min, r.w_n_max), range(r.zeta_min, r.zeta_max), g(r.pred_displacement),
+            MarginCell(r.margin_displacement), g(r.pred_dV_along) + " / " + g(r.pred_dV_cross),
+            MarginCell(r.margin_dV), r.binding.empty() ? std::string("-") : r.binding,
+            std::string(have_gains ? (r.solvers_agree ? "yes" : "NO") : "-"), g(r.sim_displacement),
+            g(r.sim_dV_along) + " / " + g(r.sim_dV_cross), note})
+        row.push_back(std::move(cell));
+      t.rows.push_back(std::move(row));
+      t.row_status.push_back(!r.ok || (have_gains && !r.solvers_agree) ? ReportStatus::kFail
+                                                                       : ReportStatus::kNone);
+    }
+    s.blocks.push_back(std::move(t));
+    d.sections.push_back(std::move(s));
   }
-  s.blocks.push_back(std::move(t));
-  d.sections.push_back(std::move(s));
+  ReportSection how{"reading", "How to read the table", {}};
+  how.blocks.push_back(ReportParagraph{
+      "One section per combination of the pointing and blur targets, rows by disturbance "
+      "safety factor. Margins are target / predicted bound - 1 (negative misses the target); "
+      "\"at target\" is a binding target met to the solvers' tolerance (|margin| <= 1e-6). "
+      "The CSV and JSON tables hold every number at full precision (docs/gains.md).",
+      ReportStatus::kNone});
+  d.sections.push_back(std::move(how));
   return d;
 }
 

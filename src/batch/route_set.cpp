@@ -8,11 +8,14 @@
 #include <optional>
 #include <sstream>
 #include <string_view>
+#include <utility>
 
 #include "acsroute/batch/batch.hpp"
 #include "acsroute/batch/sweep.hpp"
 #include "acsroute/io/geojson.hpp"
 #include "acsroute/io/input_error.hpp"
+#include "acsroute/io/json_reader.hpp"
+#include "acsroute/io/provenance.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/math/angles.hpp"
 
@@ -225,8 +228,11 @@ RouteSet ParseRouteSet(const std::string& text_with_bom, const std::string& file
 RouteSet ReadRouteSet(const std::filesystem::path& routes,
                       const std::optional<std::filesystem::path>& base_path) {
   json base;
+  std::string base_sha256;
   if (base_path) {
-    base = ReadJsonFile(*base_path);
+    const std::string base_text = ReadTextFile(*base_path);
+    base = ParseJsonText(base_text, base_path->string());
+    base_sha256 = Sha256Hex(base_text);
     if (!base.is_object())
       throw InputError(base_path->string(), "", "a scenario (a JSON object)",
                        DescribeJsonValue(base));
@@ -237,7 +243,11 @@ RouteSet ReadRouteSet(const std::filesystem::path& routes,
         base["route"]["file"] = (base_path->parent_path() / f).lexically_normal().string();
     }
   }
-  return ParseRouteSet(ReadTextFile(routes), routes.string(), base);
+  const std::string text = ReadTextFile(routes);
+  RouteSet set = ParseRouteSet(text, routes.string(), base);
+  set.sha256 = Sha256Hex(text);
+  set.base_sha256 = std::move(base_sha256);
+  return set;
 }
 
 Shard ParseShard(const std::string& text) {

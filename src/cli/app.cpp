@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "acsroute/io/json_reader.hpp"
+#include "acsroute/io/provenance.hpp"
 
 namespace acsroute::cli {
 
@@ -13,7 +14,7 @@ void BuildApp(CLI::App& app, CliState& state) {
   app.description(
       "acsroute: route-imaging feasibility and ACS design sizing for push-broom Earth-observation "
       "satellites (Mashtakov & Tkachev, Keldysh preprint 18, 2016)");
-  app.set_version_flag("--version", "acsroute 0.1.0");
+  app.set_version_flag("--version", std::string("acsroute ") + ToolVersion());
   app.require_subcommand(1);
 
   SetupReference(

@@ -43,7 +43,8 @@ int RunMerge(const MergeOptions& opt) {
       b.rows.size(), set.candidates.size(), opt.shard_dirs.size(), b.feasible, b.infeasible,
       b.geometry, b.errors);
   // As the unsharded batch would exit: the grep convention over the merged rows.
-  return FinishBatchOutputs(b, BatchReportInfo{opt.routes, opt.base, Shard{}}, mo.out_dir);
+  return FinishBatchOutputs(
+      b, BatchReportInfo{opt.routes, opt.base, Shard{}, set.sha256, set.base_sha256}, mo.out_dir);
 }
 
 }  // namespace acsroute::cli

@@ -101,6 +101,8 @@ json PipelineResultJson(const Scenario& sc, const PipelineResult& r, bool timing
   j["verdict"] = VerdictName(r.verdict);
   j["feasible"] = r.verdict == Verdict::kFeasible;
   j["reasons"] = r.reasons;
+  j["warnings"] = r.warnings;
+  j["attitude_regime"] = r.simulation ? json(AttitudeRegimeName(r.attitude_regime)) : json(nullptr);
   j["gains_source"] = GainsSourceName(r.gains_source);
   j["k_a_Nm"] = Num(r.control.k_a);
   j["k_omega_Nms"] = Num(r.control.k_omega);

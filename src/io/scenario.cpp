@@ -15,6 +15,7 @@
 #include "acsroute/io/geojson.hpp"
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/json_reader.hpp"
+#include "acsroute/io/provenance.hpp"
 #include "acsroute/math/angles.hpp"
 #include "acsroute/math/work_limits.hpp"
 #include "acsroute/models/controller.hpp"
@@ -972,8 +973,11 @@ Scenario ParseScenario(const json& doc, const std::string& file,
 }
 
 Scenario LoadScenario(const std::filesystem::path& path, ScenarioUse use) {
-  const json doc = ReadJsonFile(path);
-  return ParseScenario(doc, path.string(), path.parent_path(), use);
+  const std::string text = ReadTextFile(path);
+  const json doc = ParseJsonText(text, path.string());
+  Scenario sc = ParseScenario(doc, path.string(), path.parent_path(), use);
+  sc.source_sha256 = Sha256Hex(text);  // what a report's provenance line names
+  return sc;
 }
 
 nlohmann::json ScenarioWithGains(const nlohmann::json& doc, double k_a, double k_omega,

@@ -8,6 +8,7 @@
 #include <exception>
 
 #include "acsroute/analysis/passes.hpp"
+#include "acsroute/math/angles.hpp"
 
 namespace acsroute {
 namespace {
@@ -17,8 +18,29 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 }
 
 // Why a simulated maximum can exceed its linearised bound: the limits the bound ignores.
+// "the attitude error reached 12.3 deg, beyond the linear regime of the bounds (5.7 deg)" or
+// "... : the satellite tumbles"; empty in the linear regime.
+std::string RegimeSentence(const SimulationSummary& s) {
+  switch (ClassifyAttitudeRegime(s.max_attitude_error_angle)) {
+    case AttitudeRegime::kLinear:
+      return "";
+    case AttitudeRegime::kBeyondLinear:
+      return fmt::format(
+          "the attitude error reached {:.3g} deg, beyond the linear regime of the bounds "
+          "({:.3g} deg)",
+          s.max_attitude_error_angle / kRadPerDeg, kLinearRegimeAngle / kRadPerDeg);
+    case AttitudeRegime::kTumbling:
+      break;
+  }
+  return fmt::format(
+      "the satellite tumbles: the attitude error reached {:.3g} deg (more than {:.3g} deg from "
+      "the reference), far beyond the linear regime of the bounds",
+      s.max_attitude_error_angle / kRadPerDeg, kTumblingAngle / kRadPerDeg);
+}
+
 std::string ModelGap(const Scenario& sc, const SimulationSummary& s) {
   std::vector<std::string> gaps;
+  if (const std::string regime = RegimeSentence(s); !regime.empty()) gaps.push_back(regime);
   if (s.saturated_fraction > 0)
     gaps.push_back(fmt::format("torque saturation in {:.3g}% of the control updates",
                                100 * s.saturated_fraction));
@@ -41,6 +63,24 @@ std::string ModelGap(const Scenario& sc, const SimulationSummary& s) {
 }
 
 }  // namespace
+
+AttitudeRegime ClassifyAttitudeRegime(double max_error_angle) {
+  if (!(max_error_angle <= kTumblingAngle)) return AttitudeRegime::kTumbling;  // also NaN
+  return max_error_angle > kLinearRegimeAngle ? AttitudeRegime::kBeyondLinear
+                                              : AttitudeRegime::kLinear;
+}
+
+const char* AttitudeRegimeName(AttitudeRegime regime) {
+  switch (regime) {
+    case AttitudeRegime::kLinear:
+      return "linear";
+    case AttitudeRegime::kBeyondLinear:
+      return "beyond_linear";
+    case AttitudeRegime::kTumbling:
+      break;
+  }
+  return "tumbling";
+}
 
 const char* VerdictName(Verdict verdict) {
   switch (verdict) {
@@ -178,6 +218,7 @@ PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
     res.timing_simulate_s = Seconds(t0);
     const SimulationSummary& s = *res.simulation;
     if (s.failure) res.reasons.push_back("simulation: " + *s.failure);
+    res.attitude_regime = ClassifyAttitudeRegime(s.max_attitude_error_angle);
     if (predicted) {
       auto row = [&](const char* q, double p, double v) {
         ConfirmationRow c{q, p, v, p > 0 ? v / p : 0.0, v > p, ""};
@@ -191,16 +232,47 @@ PipelineResult RunPipeline(const Scenario& sc, const PipelineOptions& opt) {
       row("max_rate_error_rad_s", predicted->max_rate_error, s.max_rate_error_norm);
     }
     if (sc.mission.targets.given || res.tuning) {
+      // A missed target says why when the loop left the linear regime (or tumbles).
+      const std::string regime = RegimeSentence(s);
+      const std::string why = regime.empty() ? "" : " (" + regime + ")";
       if (s.max_displacement > sc.mission.targets.max_displacement)
         res.reasons.push_back(
-            fmt::format("simulated displacement {:.4g} m exceeds the target {:.4g} m",
-                        s.max_displacement, sc.mission.targets.max_displacement));
+            fmt::format("simulated displacement {:.4g} m exceeds the target {:.4g} m{}",
+                        s.max_displacement, sc.mission.targets.max_displacement, why));
       const double dv = std::max(s.max_dV_along, s.max_dV_cross);
       if (dv > sc.mission.targets.max_image_velocity_error)
         res.reasons.push_back(
-            fmt::format("simulated image-velocity error {:.4g} m/s exceeds the target {:.4g} m/s",
-                        dv, sc.mission.targets.max_image_velocity_error));
+            fmt::format("simulated image-velocity error {:.4g} m/s exceeds the target {:.4g} m/s{}",
+                        dv, sc.mission.targets.max_image_velocity_error, why));
     }
+    if (res.attitude_regime != AttitudeRegime::kLinear && res.reasons.empty())
+      res.warnings.push_back("The simulated " + RegimeSentence(s) + ".");
+  }
+  // The scenario's own gains may predict a bound above a target even when the one simulated run
+  // stays inside it: the bound is the design's guarantee, the run one sample (issue 16).
+  if (predicted && res.gains_source == GainsSource::kScenario) {
+    const Targets& tg = sc.mission.targets;
+    const SimulationSummary* sim = res.simulation ? &*res.simulation : nullptr;
+    const auto above = [&](const char* what, double bound, double target, const char* unit,
+                           double simulated) {
+      if (!(bound > target)) return;
+      std::string w = fmt::format(
+          "At the scenario's gains the predicted {} bound {:.4g} {} is above the target {:.4g} "
+          "{}",
+          what, bound, unit, target, unit);
+      if (sim != nullptr && simulated <= target)
+        w += fmt::format(" (the simulated {:.4g} {} stays inside: one sample of the disturbances)",
+                         simulated, unit);
+      res.warnings.push_back(w +
+                             "; these gains do not guarantee the target, `acsroute run "
+                             "--retune` designs gains that do.");
+    };
+    above("displacement", predicted->max_displacement, tg.max_displacement, "m",
+          sim ? sim->max_displacement : NAN);
+    above("image-velocity error along the scan", predicted->max_dV_along,
+          tg.max_image_velocity_error, "m/s", sim ? sim->max_dV_along : NAN);
+    above("image-velocity error across the scan", predicted->max_dV_cross,
+          tg.max_image_velocity_error, "m/s", sim ? sim->max_dV_cross : NAN);
   }
   res.verdict = res.reasons.empty() ? Verdict::kFeasible : Verdict::kInfeasible;
   return res;

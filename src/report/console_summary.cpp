@@ -77,6 +77,11 @@ ReportDocument BuildPipelineSummary(const Scenario& sc, const PipelineResult& r,
                   ? std::string("feasible")
                   : VerdictLine(VerdictName(r.verdict), r.reasons);
   d.verdict_status = StatusOf(r.verdict);
+  if (r.verdict == Verdict::kFeasible && !r.warnings.empty()) {
+    d.verdict += fmt::format(", with {} warning{}: {}", r.warnings.size(),
+                             r.warnings.size() == 1 ? "" : "s", JoinText(r.warnings, " "));
+    d.verdict_status = ReportStatus::kWarn;
+  }
   if (with_checks) d.sections.push_back(detail::ChecksSection(sc, r.check));
   d.sections.push_back(detail::GainsSection(sc, r));
   d.sections.push_back(detail::ConfirmationSection(sc, r));

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "acsroute/analysis/bounds.hpp"
+#include "acsroute/io/provenance.hpp"
 #include "acsroute/math/angles.hpp"
 #include "acsroute/math/check.hpp"
 #include "acsroute/models/earth.hpp"
@@ -132,6 +133,7 @@ VerdictBox MakeVerdict(const Scenario& sc, const PipelineResult& r) {
       v.warnings.push_back(fmt::format(
           "Simulated {} = {} exceeds the predicted {}{}.", QuantityLabel(row.quantity),
           N(row.simulated), N(row.predicted), row.note.empty() ? "" : " (" + row.note + ")"));
+  for (const std::string& w : r.warnings) v.warnings.push_back(w);
   if (r.tuning && !r.tuning->solvers_agree)
     v.warnings.push_back("The gain-design solvers disagree: " + r.tuning->agreement);
   if (r.simulation && r.simulation->failure)
@@ -152,8 +154,11 @@ VerdictBox MakeVerdict(const Scenario& sc, const PipelineResult& r) {
       break;
     case Verdict::kInfeasible:
       v.status = ReportStatus::kFail;
+      // One reason reads in the verdict; more are a list in the summary (issue 16).
       v.text = "Infeasible";
-      if (!r.reasons.empty()) v.text += ": " + JoinText(r.reasons, " ");
+      if (r.reasons.size() == 1) v.text += ": " + r.reasons.front();
+      if (r.reasons.size() > 1)
+        v.text += fmt::format(": {} reasons, listed in the summary", r.reasons.size());
       if (v.text.back() != '.') v.text += ".";
       break;
     case Verdict::kFeasible:
@@ -176,10 +181,14 @@ ReportSection SummarySection(const Scenario& sc, const PipelineResult& r, const 
   for (const std::string& w : v.warnings)
     s.blocks.push_back(ReportParagraph{w, ReportStatus::kWarn});
   for (const std::string& n : v.notes) s.blocks.push_back(ReportParagraph{n, ReportStatus::kNone});
+  if (r.verdict == Verdict::kInfeasible && r.reasons.size() > 1)
+    s.blocks.insert(s.blocks.begin(),
+                    ReportList{"Why it is infeasible:", r.reasons, ReportStatus::kFail});
 
   // Margins: the hard checks, then the simulated imaging quantities against the targets.
   ReportTable t{"Margins (limit / value - 1; negative fails)",
                 {"quantity", "value", "limit", "margin", "result"},
+                {},
                 {},
                 {}};
   for (const Check& c : r.check.checks) {
@@ -235,6 +244,7 @@ ReportSection InputsSection(const Scenario& sc) {
   if (!sc.description.empty()) s.blocks.push_back(ReportParagraph{sc.description, {}});
   ReportTable t{"Scenario " + sc.name + (sc.source.empty() ? "" : " (" + sc.source + ")"),
                 {"group", "quantity", "value"},
+                {},
                 {},
                 {}};
   auto add = [&](const std::string& g, const std::string& q, const std::string& v) {
@@ -370,6 +380,7 @@ ReportSection ChecksSection(const Scenario& sc, const FeasibilityResult& f) {
                 {"check", "value", "limit", "unit", "margin", "result", "worst t [s]", "lat [deg]",
                  "lon [deg]"},
                 {},
+                {},
                 {}};
   for (const Check& c : f.checks) {
     std::string lat = "-", lon = "-";
@@ -442,6 +453,7 @@ ReportSection GainsSection(const Scenario& sc, const PipelineResult& r) {
                    {"axis", "J_ii [kg m^2]", "w_n [rad/s]", "zeta", "regime",
                     "attitude bound [arcsec]", "rate bound [rad/s]"},
                    {},
+                   {},
                    {}};
   for (int i = 0; i < 3; ++i) {
     const double J = sc.mission.spacecraft.J_B(i, i);
@@ -484,6 +496,7 @@ ReportSection GainsSection(const Scenario& sc, const PipelineResult& r) {
       ReportTable t{"Solvers",
                     {"solver", "success", "status", "iterations", "time [s]", "k_a [N m]",
                      "k_omega [N m s]", "objective", "max violation"},
+                    {},
                     {},
                     {}};
       for (const SolverResult& sr : tr.solvers) {
@@ -532,6 +545,7 @@ ReportSection ConfirmationSection(const Scenario& sc, const PipelineResult& r) {
     ReportTable t{"Analytic prediction against the nonlinear closed-loop simulation",
                   {"quantity", "predicted", "simulated", "simulated / predicted", "result", "note"},
                   {},
+                  {},
                   {}};
     for (const ConfirmationRow& c : r.confirmation) {
       t.rows.push_back({QuantityLabel(c.quantity), N(c.predicted), N(c.simulated), N(c.ratio),
@@ -553,6 +567,7 @@ void AppendSimulatedMaxima(const Scenario& sc, const SimulationSummary& m, Repor
   ReportSection& s = *out;
   ReportTable t{"Simulated maxima against the targets",
                 {"quantity", "simulated", "target", "result"},
+                {},
                 {},
                 {}};
   auto row = [&](const std::string& q, double v, double target, const char* unit) {
@@ -910,6 +925,7 @@ ReportDocument BuildFeasibilityReport(const Scenario& sc, const PipelineResult& 
   ReportDocument d;
   d.title = "Route imaging feasibility: " + sc.name;
   d.subtitle = sc.mission.route->Describe();
+  d.provenance = ProvenanceLine({{"scenario", sc.source, sc.source_sha256}});
   const VerdictBox v = MakeVerdict(sc, r);
   d.verdict = v.text;
   d.verdict_status = v.status;

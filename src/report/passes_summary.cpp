@@ -29,6 +29,7 @@ ReportDocument BuildPassesSummary(const Scenario& sc, const PassSearchOptions& o
                 {"#", "imaging start (UTC)", "end (UTC)", "duration s",
                  "off-nadir start/mid/end deg", "Sun min deg", "verdict", "binding (margin)"},
                 {},
+                {},
                 {}};
   int feasible = 0;
   for (const Pass& p : passes) {

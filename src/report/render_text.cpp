@@ -150,6 +150,9 @@ std::string RenderText(const ReportDocument& doc, std::size_t width) {
     for (const ReportBlock& b : s.blocks) {
       if (const auto* p = std::get_if<ReportParagraph>(&b)) {
         o += Wrap(StatusPrefix(p->status), p->text, width, 2);
+      } else if (const auto* l = std::get_if<ReportList>(&b)) {
+        if (!l->lead.empty()) o += Wrap(StatusPrefix(l->status), l->lead, width, 2);
+        for (const std::string& item : l->items) o += Wrap("  - ", item, width, 4);
       } else if (const auto* kv = std::get_if<ReportKeyValues>(&b)) {
         std::size_t key_width = 0;
         for (const auto& item : kv->items) key_width = std::max(key_width, Width(item.first));

@@ -71,6 +71,7 @@ h1 { font-size: 1.6em; margin: 0.3em 0 0.1em; }
 h2 { font-size: 1.25em; border-bottom: 1px solid var(--line); padding-bottom: 0.2em;
      margin-top: 1.8em; }
 .subtitle { color: var(--muted); margin-top: 0; }
+.provenance { color: var(--muted); font-size: 0.8em; margin-top: -0.5em; overflow-wrap: anywhere; }
 .verdict, .callout { padding: 0.6em 0.9em; border-radius: 6px; border-left: 6px solid #8c959f;
                      background: #f6f8fa; }
 .verdict { font-weight: bold; font-size: 1.05em; }
@@ -120,6 +121,15 @@ void HtmlBlock(const ReportBlock& block, const std::string& plot_id, std::string
     else
       *o += fmt::format("<p class=\"callout {}\">{}</p>\n", StatusClass(p->status),
                         EscapeHtml(p->text));
+  } else if (const auto* l = std::get_if<ReportList>(&block)) {
+    const std::string cls = l->status == ReportStatus::kNone
+                                ? ""
+                                : fmt::format(" class=\"callout {}\"", StatusClass(l->status));
+    *o += fmt::format("<div{}>\n", cls);
+    if (!l->lead.empty()) *o += fmt::format("<p>{}</p>\n", EscapeHtml(l->lead));
+    *o += "<ul>\n";
+    for (const std::string& item : l->items) *o += fmt::format("<li>{}</li>\n", EscapeHtml(item));
+    *o += "</ul>\n</div>\n";
   } else if (const auto* kv = std::get_if<ReportKeyValues>(&block)) {
     *o += "<dl class=\"kv\">\n";
     for (const auto& [k, v] : kv->items)
@@ -145,10 +155,14 @@ void HtmlBlock(const ReportBlock& block, const std::string& plot_id, std::string
         *o += "<tr>";
       else
         *o += fmt::format("<tr class=\"{}\">", StatusClass(st));
-      for (std::size_t c = 0; c < t->rows[r].size(); ++c)
-        *o += c < numeric.size() && numeric[c]
-                  ? fmt::format("<td class=\"num\">{}</td>", EscapeHtml(t->rows[r][c]))
-                  : fmt::format("<td>{}</td>", EscapeHtml(t->rows[r][c]));
+      const std::string link = r < t->row_links.size() ? t->row_links[r] : std::string();
+      for (std::size_t c = 0; c < t->rows[r].size(); ++c) {
+        std::string cell = EscapeHtml(t->rows[r][c]);
+        if (c == 0 && !link.empty())
+          cell = fmt::format("<a href=\"{}\">{}</a>", EscapeHtml(link), cell);
+        *o += c < numeric.size() && numeric[c] ? fmt::format("<td class=\"num\">{}</td>", cell)
+                                               : fmt::format("<td>{}</td>", cell);
+      }
       *o += "</tr>\n";
     }
     *o += "</tbody>\n</table>\n";
@@ -188,6 +202,8 @@ std::string RenderHtml(const ReportDocument& doc) {
   o += fmt::format("<header>\n<h1>{}</h1>\n", EscapeHtml(doc.title));
   if (!doc.subtitle.empty())
     o += fmt::format("<p class=\"subtitle\">{}</p>\n", EscapeHtml(doc.subtitle));
+  if (!doc.provenance.empty())
+    o += fmt::format("<p class=\"provenance\">{}</p>\n", EscapeHtml(doc.provenance));
   if (!doc.verdict.empty())
     o += fmt::format("<p class=\"verdict {}\" id=\"verdict\">{}</p>\n",
                      StatusClass(doc.verdict_status), EscapeHtml(doc.verdict));
@@ -229,6 +245,8 @@ std::string RenderMarkdown(const ReportDocument& doc, const std::filesystem::pat
   }
   std::string o = fmt::format("# {}\n\n", EscapeMarkdown(doc.title));
   if (!doc.subtitle.empty()) o += fmt::format("{}\n\n", EscapeMarkdown(doc.subtitle));
+  if (!doc.provenance.empty())
+    o += fmt::format("<sub>{}</sub>\n\n", EscapeMarkdown(doc.provenance));
   if (!doc.verdict.empty()) {
     const std::string word = MarkdownStatusWord(doc.verdict_status);
     o += fmt::format("> **Verdict{}:** {}\n\n", word.empty() ? "" : " (" + word + ")",
@@ -250,6 +268,13 @@ std::string RenderMarkdown(const ReportDocument& doc, const std::filesystem::pat
         const std::string word = MarkdownStatusWord(p->status);
         o += fmt::format("{}{}\n\n", word.empty() ? "" : "**" + word + ":** ",
                          EscapeMarkdown(p->text));
+      } else if (const auto* l = std::get_if<ReportList>(&b)) {
+        const std::string word = MarkdownStatusWord(l->status);
+        if (!l->lead.empty() || !word.empty())
+          o += fmt::format("{}{}\n\n", word.empty() ? "" : "**" + word + ":** ",
+                           EscapeMarkdown(l->lead));
+        for (const std::string& item : l->items) o += fmt::format("- {}\n", EscapeMarkdown(item));
+        o += "\n";
       } else if (const auto* kv = std::get_if<ReportKeyValues>(&b)) {
         for (const auto& [k, v] : kv->items)
           o += fmt::format("- **{}:** {}\n", EscapeMarkdown(k), EscapeMarkdown(v));
@@ -261,10 +286,15 @@ std::string RenderMarkdown(const ReportDocument& doc, const std::filesystem::pat
         o += "\n|";
         for (std::size_t c = 0; c < t->header.size(); ++c) o += " --- |";
         o += "\n";
-        for (const auto& row : t->rows) {
+        for (std::size_t r = 0; r < t->rows.size(); ++r) {
+          const auto& row = t->rows[r];
+          const std::string link = r < t->row_links.size() ? t->row_links[r] : std::string();
           o += "|";
-          for (std::size_t c = 0; c < t->header.size(); ++c)
-            o += fmt::format(" {} |", c < row.size() ? EscapeMarkdown(row[c]) : std::string());
+          for (std::size_t c = 0; c < t->header.size(); ++c) {
+            std::string cell = c < row.size() ? EscapeMarkdown(row[c]) : std::string();
+            if (c == 0 && !link.empty()) cell = fmt::format("[{}]({})", cell, link);
+            o += fmt::format(" {} |", cell);
+          }
           o += "\n";
         }
         o += "\n";

@@ -348,7 +348,7 @@ TEST(BatchReport, OneRowPerCandidateInSummaryOrderColouredByVerdictAndMargin) {
   BatchOptions o;
   o.out_dir = d.path;
   const BatchOutcome r = RunBatch(set, kSrc, CheckOnlyEvaluator(), o);
-  const ReportDocument doc = BuildBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}});
+  const ReportDocument doc = BuildBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}, "", ""});
   ASSERT_EQ(doc.sections.size(), 2u);
   const auto& table = std::get<ReportTable>(doc.sections[1].blocks.at(0));
   ASSERT_EQ(table.rows.size(), r.rows.size());
@@ -361,7 +361,7 @@ TEST(BatchReport, OneRowPerCandidateInSummaryOrderColouredByVerdictAndMargin) {
   EXPECT_EQ(table.row_status.back(), ReportStatus::kFail);
   EXPECT_EQ(table.rows.back()[1], "error");
   EXPECT_EQ(doc.verdict_status, ReportStatus::kFail);
-  WriteBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}}, d.path);
+  WriteBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}, "", ""}, d.path);
   const std::string html = ReadText(d.path / "batch-report.html");
   const std::string md = ReadText(d.path / "batch-report.md");
   for (const BatchRow& row : r.rows) {

@@ -5,12 +5,14 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/pipeline/pipeline.hpp"
+#include "acsroute/report/format.hpp"
 
 namespace acsroute {
 namespace {
@@ -165,10 +167,13 @@ TEST(GainTable, MarkdownIsTheReportDocumentsTableWithEveryCellEscaped) {
   // Title and cells through EscapeMarkdown: '|' and '_' escaped, numbers to 4 digits, '-' where
   // not applicable (a range of two such: one '-'), disagreeing solvers as NO.
   EXPECT_NE(md.find("# Gain table: sweep\\|1.json\n"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 0 | a\\|b | feasible | 0.1054 | 0.9513 | - | - | - | - / - |  | NO | - | - "
-                    "/ - |  |\n"),
+  // Columns: cell, disturbance level, verdict, gains, w_n, zeta, predicted displacement and its
+  // margin, predicted dV and its margin, binding, agreement, simulated, note.
+  EXPECT_NE(md.find("| 0 | a\\|b | feasible | 0.1054 | 0.9513 | - | - | - | - | - / - | - | - | NO "
+                    "| - | - / - |  |\n"),
             std::string::npos)
       << md;
+  EXPECT_NE(md.find("| disturbance safety factor |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 1 | c | error | - |"), std::string::npos) << md;
   EXPECT_NE(md.find("cell 1: x\\_y: expected a number |"), std::string::npos) << md;
   // Header row, separator, one line per row.
@@ -176,6 +181,54 @@ TEST(GainTable, MarkdownIsTheReportDocumentsTableWithEveryCellEscaped) {
   for (std::size_t p = md.find("\n|"); p != std::string::npos; p = md.find("\n|", p + 1))
     ++table_lines;
   EXPECT_EQ(table_lines, 4u);
+}
+
+TEST(GainTable, MarkdownGroupsByTargetsThenDisturbanceLevelAndReadsRoundingNoiseAsAtTarget) {
+  Sweep sw;
+  sw.file = "sweep.json";
+  sw.confirm = false;
+  const nlohmann::json none = nlohmann::json::object();
+  // Axes in the file's (sorted) order: the disturbance level varies fastest in cell order.
+  sw.axes = {SweepAxis{"max_displacement_m", {"5", "15"}, {none, none}},
+             SweepAxis{"safety_factor", {"1", "2"}, {none, none}}};
+  std::vector<GainRow> rows;
+  // Cells in reverse disturbance order within each target, so the grouping must reorder them.
+  const std::vector<std::vector<std::string>> labels = {{"5", "2"}, {"5", "1"}, {"15", "2"},
+                                                        {"15", "1"}};
+  // Margins: rounding noise around a binding target (+-1e-13), a comfortable one, a miss.
+  const std::vector<double> margins = {-1e-13, 1e-13, 0.5, -0.2};
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    GainRow r;
+    r.index = i;
+    r.labels = labels[i];
+    r.ok = true;
+    r.verdict = "feasible";
+    r.margin_displacement = margins[i];
+    rows.push_back(r);
+  }
+  const ReportDocument d = GainTableDocument(sw, rows);
+  ASSERT_EQ(d.sections.size(), 3u);  // two target groups and the reading notes
+  EXPECT_EQ(d.sections[0].heading, "Targets: pointing target [m] 5");
+  EXPECT_EQ(d.sections[1].heading, "Targets: pointing target [m] 15");
+  for (std::size_t g = 0; g < 2; ++g) {
+    const auto* t = std::get_if<ReportTable>(&d.sections[g].blocks.at(0));
+    ASSERT_NE(t, nullptr);
+    ASSERT_EQ(t->rows.size(), 2u);
+    // The target is the section's, not a column; the disturbance level comes first, ascending.
+    EXPECT_EQ(t->header.at(1), "disturbance safety factor");
+    EXPECT_EQ(t->rows[0][1], "1");
+    EXPECT_EQ(t->rows[1][1], "2");
+    const std::size_t margin_col = static_cast<std::size_t>(
+        std::find(t->header.begin(), t->header.end(), "displacement margin") - t->header.begin());
+    ASSERT_LT(margin_col, t->header.size());
+    if (g == 0) {  // cells 1 and 0: +-1e-13 are both "at target", not a failure
+      EXPECT_EQ(t->rows[0][margin_col], "at target");
+      EXPECT_EQ(t->rows[1][margin_col], "at target");
+    } else {  // cells 3 and 2
+      EXPECT_EQ(t->rows[0][margin_col], FormatMargin(-0.2));
+      EXPECT_EQ(t->rows[1][margin_col], FormatMargin(0.5));
+    }
+  }
 }
 
 TEST(GainTable, TooManyCellsAreRefusedWithTheCount) {

@@ -23,10 +23,12 @@ inline std::vector<std::string> ByIndex(const std::string& text) {
 }
 
 /// A batch report without the lines that name how the rows came about (this run's counts, the
-/// shard directories): what else differs between a merge and the unsharded run is a fault.
+/// shard directories, the provenance line with the date): what else differs between a merge and
+/// the unsharded run is a fault.
 inline std::string WithoutRunLines(const std::string& report) {
   static const std::regex run_line(
-      "(computed in this run|taken from results\\.jsonl|merged from|missing \\(in no shard)");
+      "(computed in this run|taken from results\\.jsonl|merged from|missing \\(in no shard|"
+      "Made by acsroute)");
   std::string out;
   for (const std::string& l : Lines(report))
     if (!std::regex_search(l, run_line)) out += l + "\n";

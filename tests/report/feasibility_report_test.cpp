@@ -7,6 +7,7 @@
 // tuner.
 #include "acsroute/report/feasibility_report.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -14,6 +15,8 @@
 #include <filesystem>
 
 #include "acsroute/analysis/bounds.hpp"
+#include "acsroute/io/json_reader.hpp"
+#include "acsroute/io/provenance.hpp"
 #include "acsroute/math/angles.hpp"
 #include "acsroute/models/earth.hpp"
 #include "html_check.hpp"
@@ -228,7 +231,17 @@ TEST(FeasibilityReport, InfeasibleScenarioFailsWithTheReasonsAndRedRows) {
   const ReportDocument d = BuildFeasibilityReport(b.sc, b.r);
   EXPECT_EQ(d.verdict_status, ReportStatus::kFail);
   EXPECT_EQ(d.verdict.rfind("Infeasible: ", 0), 0u) << d.verdict;
-  EXPECT_NE(d.verdict.find(b.r.reasons.at(0)), std::string::npos);
+  ASSERT_FALSE(b.r.reasons.empty());
+  if (b.r.reasons.size() == 1) {
+    EXPECT_NE(d.verdict.find(b.r.reasons.at(0)), std::string::npos);
+  } else {  // several reasons: counted in the verdict, listed (every one) in the summary
+    EXPECT_NE(d.verdict.find(fmt::format("{} reasons", b.r.reasons.size())), std::string::npos)
+        << d.verdict;
+    const auto* list = std::get_if<ReportList>(&Section(d, "summary").blocks.at(0));
+    ASSERT_NE(list, nullptr);
+    EXPECT_EQ(list->items, b.r.reasons);
+    EXPECT_EQ(list->status, ReportStatus::kFail);
+  }
   const auto* t = std::get_if<ReportTable>(&Section(d, "checks").blocks.at(0));
   ASSERT_NE(t, nullptr);
   int failed = 0;
@@ -369,6 +382,27 @@ TEST(FeasibilityReport, RealPipelineReportDrawsThePredictionOnEveryErrorPlot) {
   EXPECT_EQ(c.error, "");
   EXPECT_NE(AllParagraphs(Section(d, "gains")).find("Gains designed by the tuner"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace acsroute
+
+namespace acsroute {
+namespace {
+
+TEST(FeasibilityReport, CarriesToolVersionDateScenarioFileAndTheHashOfItsBytes) {
+  const Built b = Build("paper-l1000.json", false, false);
+  const ReportDocument d = BuildFeasibilityReport(b.sc, b.r);
+  const std::string bytes = ReadTextFile(report_test::kSourceDir + "/scenarios/paper-l1000.json");
+  EXPECT_EQ(b.sc.source_sha256, Sha256Hex(bytes));
+  EXPECT_EQ(d.provenance.rfind(std::string("Made by acsroute ") + ToolVersion() + " on ", 0), 0u)
+      << d.provenance;
+  EXPECT_NE(d.provenance.find("scenario " + b.sc.source + " (sha256 " + Sha256Hex(bytes) + ")"),
+            std::string::npos)
+      << d.provenance;
+  // Shown in both renderings, not in the terminal text (whose outputs stay comparable).
+  EXPECT_NE(RenderHtml(d).find("<p class=\"provenance\">Made by acsroute"), std::string::npos);
+  EXPECT_EQ(RenderText(d).find("Made by acsroute"), std::string::npos);
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ ReportDocument OneSection(ReportBlock block) {
 
 TEST(RenderText, NumberColumnsAlignRightAndTextColumnsLeft) {
   const std::string text = RenderText(OneSection(ReportTable{
-      "", {"name", "value", "unit"}, {{"a", "1.5", "m"}, {"longer", "-2e-3", "-"}}, {}}));
+      "", {"name", "value", "unit"}, {{"a", "1.5", "m"}, {"longer", "-2e-3", "-"}}, {}, {}}));
   const std::vector<std::string> lines = Lines(text);
   ASSERT_EQ(lines.size(), 5u) << text;  // heading, rule, header, two rows
   EXPECT_EQ(lines[0], "Section");
@@ -36,7 +36,8 @@ TEST(RenderText, FailedRowsAreMarkedAndColouredParagraphsPrefixed) {
   ReportDocument d = OneSection(ReportTable{"Checks",
                                             {"check", "result"},
                                             {{"torque_x", "FAIL"}, {"torque_y", "pass"}},
-                                            {ReportStatus::kFail, ReportStatus::kOk}});
+                                            {ReportStatus::kFail, ReportStatus::kOk},
+                                            {}});
   d.sections[0].blocks.push_back(ReportParagraph{"too much torque", ReportStatus::kFail});
   d.sections[0].blocks.push_back(ReportParagraph{"only an estimate", ReportStatus::kWarn});
   d.sections[0].blocks.push_back(ReportParagraph{"plain", ReportStatus::kOk});
@@ -76,8 +77,8 @@ TEST(RenderText, ParagraphsWrapAtTheWidthWithoutBreakingOrLosingWords) {
 }
 
 TEST(RenderText, MarginsAndFactorsAlignAsNumbers) {
-  const std::vector<std::string> lines =
-      Lines(RenderText(OneSection(ReportTable{"", {"margin"}, {{"181×"}, {"+12.3%"}, {"-"}}, {}})));
+  const std::vector<std::string> lines = Lines(
+      RenderText(OneSection(ReportTable{"", {"margin"}, {{"181×"}, {"+12.3%"}, {"-"}}, {}, {}})));
   ASSERT_EQ(lines.size(), 6u);
   EXPECT_EQ(lines[3], "    181×");
   EXPECT_EQ(lines[4], "  +12.3%");
@@ -86,8 +87,8 @@ TEST(RenderText, MarginsAndFactorsAlignAsNumbers) {
 
 TEST(RenderText, WidthsCountCodePointsNotBytes) {
   // "±" is two bytes in UTF-8 but one column.
-  const std::vector<std::string> lines = Lines(
-      RenderText(OneSection(ReportTable{"", {"limit", "x"}, {{"±1 m", "a"}, {"12345", "b"}}, {}})));
+  const std::vector<std::string> lines = Lines(RenderText(
+      OneSection(ReportTable{"", {"limit", "x"}, {{"±1 m", "a"}, {"12345", "b"}}, {}, {}})));
   ASSERT_EQ(lines.size(), 5u);
   EXPECT_EQ(lines[3], "  ±1 m   a");
   EXPECT_EQ(lines[4], "  12345  b");

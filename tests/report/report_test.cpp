@@ -38,7 +38,8 @@ ReportDocument SampleDocument() {
   b.blocks.push_back(ReportTable{"Checks along the reference",
                                  {"check", "value", "passed"},
                                  {{"torque_x", "1.2e-4", "yes"}, {"momentum|y", "-0.3", "NO"}},
-                                 {ReportStatus::kOk, ReportStatus::kFail}});
+                                 {ReportStatus::kOk, ReportStatus::kFail},
+                                 {}});
   ReportSection c{"plots", "Plots", {}};
   c.blocks.push_back(TimePlot(3000));
   Plot empty;

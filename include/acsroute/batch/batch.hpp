@@ -42,6 +42,8 @@ struct BatchCandidate {
 struct RouteSet {
   std::string format;  ///< "jsonl", "array" or "geojson"
   std::vector<BatchCandidate> candidates;
+  std::string sha256;  ///< SHA-256 of the route set's bytes (ReadRouteSet; "" from ParseRouteSet)
+  std::string base_sha256;  ///< SHA-256 of the base scenario's bytes ("" if none)
 };
 
 /// Parses a route set. `file` names the set in messages; `base` is the base scenario document

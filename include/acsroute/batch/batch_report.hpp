@@ -17,6 +17,8 @@ struct BatchReportInfo {
   std::string routes;  ///< ROUTES as given
   std::string base;    ///< --base as given ("" if none)
   Shard shard;
+  std::string routes_sha256;  ///< SHA-256 of the route set read (RouteSet::sha256; "" unknown)
+  std::string base_sha256;    ///< SHA-256 of the base scenario read ("" if none or unknown)
 };
 
 /// The report document: title, verdict sentence (counts), a summary key-value list, the table

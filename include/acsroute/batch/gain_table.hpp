@@ -25,6 +25,9 @@ struct SweepAxis {
 
 struct Sweep {
   std::string file;                ///< the sweep file, for messages
+  std::string sha256;              ///< SHA-256 of the sweep file's bytes (io/provenance.hpp)
+  std::string base_file;           ///< the base scenario file (path as resolved)
+  std::string base_sha256;         ///< SHA-256 of the base scenario's bytes
   nlohmann::json base;             ///< the base scenario document
   std::filesystem::path base_dir;  ///< resolves relative route files of the base
   std::vector<SweepAxis> axes;     ///< in the order of the file's "axes" keys (sorted by name)

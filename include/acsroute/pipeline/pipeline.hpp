@@ -35,6 +35,25 @@ enum class GainsSource {
 /// The stable spelling: "none", "scenario", "tuned".
 const char* GainsSourceName(GainsSource source);
 
+/// How far the simulated attitude error went from the reference, against the linearisation the
+/// analytic bounds rest on (sec. 3.3-3.4: small error angles).
+enum class AttitudeRegime {
+  kLinear,        ///< max error angle <= kLinearRegimeAngle: the bounds' model holds
+  kBeyondLinear,  ///< above it: the neglected second-order terms are no longer small
+  kTumbling,      ///< above kTumblingAngle: the boresight left the reference, control is lost
+};
+/// [rad] 0.1 rad (5.7 deg): the terms the linearised error equations drop are of relative size
+/// ~ angle / 2 against the kept ones (the products of the error angles with themselves and with
+/// the error rate in the kinematics and in the gyroscopic term), 5 % here; beyond it the
+/// bounds do not describe the loop, whatever its cause.
+inline constexpr double kLinearRegimeAngle = 0.1;
+/// [rad] pi / 2: the camera looks more than 90 deg away from where it should; no imaging.
+inline constexpr double kTumblingAngle = 1.5707963267948966;
+/// The regime of a maximum attitude error angle [rad] (NaN counts as tumbling).
+AttitudeRegime ClassifyAttitudeRegime(double max_error_angle);
+/// "linear", "beyond_linear", "tumbling" (stable: JSON and CSV use it).
+const char* AttitudeRegimeName(AttitudeRegime regime);
+
 /// One row of the predicted-vs-simulated table.
 struct ConfirmationRow {
   std::string quantity;  ///< "max_displacement_m", "max_image_velocity_error_along_m_s", ...
@@ -69,6 +88,12 @@ struct PipelineResult {
   std::vector<ConfirmationRow> confirmation;
   Verdict verdict = Verdict::kInfeasible;
   std::vector<std::string> reasons;  ///< sentences explaining a non-feasible verdict
+  /// Sentences qualifying a feasible verdict: a predicted bound above its target at the
+  /// scenario's gains (the simulation may still stay inside), the attitude leaving the linear
+  /// regime. Reports and the console show them with the verdict.
+  std::vector<std::string> warnings;
+  /// Of the simulation, when one ran (kLinear otherwise).
+  AttitudeRegime attitude_regime = AttitudeRegime::kLinear;
   double timing_check_s = 0, timing_tune_s = 0, timing_simulate_s = 0;
 };
 

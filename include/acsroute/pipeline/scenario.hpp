@@ -33,6 +33,7 @@ struct Scenario {
   std::string name;                ///< "name"; defaults to the file stem
   std::string description;         ///< "description"
   std::string source;              ///< the file it was loaded from, as given
+  std::string source_sha256;       ///< SHA-256 of the bytes loaded (io/provenance.hpp); "" if none
   MissionModel mission;            ///< the physics and the requirements, immutable after loading
   TuningOptions tuning;            ///< section "tuning" (gain design options)
   SimulationOptions simulation;    ///< section "simulation"

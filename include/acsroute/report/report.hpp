@@ -34,6 +34,13 @@ struct ReportParagraph {
   ReportStatus status = ReportStatus::kNone;  ///< a coloured call-out when not kNone
 };
 
+/// A bulleted list (the reasons of an infeasible verdict), with an optional lead-in sentence.
+struct ReportList {
+  std::string lead;                           ///< shown before the items ("" for none)
+  std::vector<std::string> items;             ///< one sentence or clause each
+  ReportStatus status = ReportStatus::kNone;  ///< colours the whole list when not kNone
+};
+
 struct ReportKeyValues {
   std::vector<std::pair<std::string, std::string>> items;  ///< (key, formatted value)
 };
@@ -43,9 +50,12 @@ struct ReportTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;  ///< each as long as header
   std::vector<ReportStatus> row_status;        ///< empty, or one per row (pass/fail colouring)
+  /// Empty, or one per row: a relative link the row's first cell points to in HTML and
+  /// Markdown ("" for none), e.g. the per-candidate report of a batch row.
+  std::vector<std::string> row_links;
 };
 
-using ReportBlock = std::variant<ReportParagraph, ReportKeyValues, ReportTable, Plot>;
+using ReportBlock = std::variant<ReportParagraph, ReportList, ReportKeyValues, ReportTable, Plot>;
 
 struct ReportSection {
   std::string id;  ///< stable anchor, e.g. "summary"
@@ -55,6 +65,10 @@ struct ReportSection {
 
 struct ReportDocument {
   std::string title, subtitle;
+  /// Where the document came from (io/provenance.hpp ProvenanceLine: tool version, date, input
+  /// files and their SHA-256), shown small under the subtitle in HTML and Markdown; not in the
+  /// terminal text (RenderText), whose outputs stay comparable run to run.
+  std::string provenance;
   std::string verdict;  ///< one sentence shown under the title
   ReportStatus verdict_status = ReportStatus::kNone;
   std::vector<ReportSection> sections;
