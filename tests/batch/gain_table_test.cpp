@@ -193,8 +193,8 @@ TEST(GainTable, MarkdownGroupsByTargetsThenDisturbanceLevelAndReadsRoundingNoise
              SweepAxis{"safety_factor", {"1", "2"}, {none, none}}};
   std::vector<GainRow> rows;
   // Cells in reverse disturbance order within each target, so the grouping must reorder them.
-  const std::vector<std::vector<std::string>> labels = {{"5", "2"}, {"5", "1"}, {"15", "2"},
-                                                        {"15", "1"}};
+  const std::vector<std::vector<std::string>> labels = {
+      {"5", "2"}, {"5", "1"}, {"15", "2"}, {"15", "1"}};
   // Margins: rounding noise around a binding target (+-1e-13), a comfortable one, a miss.
   const std::vector<double> margins = {-1e-13, 1e-13, 0.5, -0.2};
   for (std::size_t i = 0; i < labels.size(); ++i) {
