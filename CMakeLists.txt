@@ -138,6 +138,12 @@ if(ACSROUTE_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/deps/check-link-packages.sh
                    ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(InstallDeps.CoversEveryLinkedLibrary PROPERTIES SKIP_RETURN_CODE 77)
+  # The scenario format's JSON Schema (`acsroute schema`) against an independent validator
+  # (python3-jsonschema): shipped scenarios pass, bad files fail as the loader fails them.
+  add_test(NAME Schema.ValidatorAgreesWithTheLoader
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/io/validate_scenario_schema.py
+                   $<TARGET_FILE:acsroute> ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(Schema.ValidatorAgreesWithTheLoader PROPERTIES SKIP_RETURN_CODE 77)
   add_subdirectory(tests/determinism)  # scripts/determinism.sh
 endif()
 

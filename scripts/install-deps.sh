@@ -20,6 +20,10 @@ packages=(
   # python3-sgp4 is the independent SGP4 the committed test vectors come from (the test that
   # regenerates them runs it).
   liberfa-dev python3-sgp4
+  # The scenario schema test (issue 16, tests/io/validate_scenario_schema.py): an independent
+  # JSON Schema validator. Debian 12's python3-jsonschema 4.10 implements draft-07 fully, the
+  # draft `acsroute schema` writes.
+  python3-jsonschema
   # The clang sanitizer build and the fuzzers (issue 12, scripts/test.sh, scripts/fuzz.sh): clang
   # itself; libclang-rt-14-dev, clang's sanitizer and libFuzzer runtimes (only recommended by
   # clang); libomp-14-dev, LLVM's OpenMP runtime, which clang's -fopenmp links (g++ uses libgomp).

@@ -55,6 +55,10 @@ void BuildApp(CLI::App& app, CliState& state) {
                                   "the passes of a dated scenario on which the route can be "
                                   "imaged: UTC times, look angles, Sun, verdict"),
               state.passes);
+  SetupSchema(*app.add_subcommand("schema",
+                                  "print the JSON Schema (draft-07) of the scenario format, for "
+                                  "editors (docs/schema.md)"),
+              state.schema);
 
   // Every command's --help ends with its exit codes and one example (docs/cli.md has the rest).
   struct Footer {
@@ -89,6 +93,8 @@ void BuildApp(CLI::App& app, CliState& state) {
        "out/shard-*"},
       {"passes", "0 some pass is feasible, 1 none is, 2 bad input (also: an undated scenario)",
        "acsroute passes scenarios/tle-coast-example.json --days 3 --best"},
+      {"schema", "0 the schema was written, 2 the output file cannot be written",
+       "acsroute schema --out scenario.schema.json"},
       {"propagate", "0 propagated, 2 bad input",
        "acsroute propagate scenarios/paper-l1000.json --duration 6000 --csv propagation.csv"},
   };
@@ -139,6 +145,7 @@ int Dispatch(const CLI::App& app, const CliState& state) {
   if (app.got_subcommand("merge")) return RunMerge(state.merge);
   if (app.got_subcommand("propagate")) return RunPropagate(state.propagate);
   if (app.got_subcommand("passes")) return RunPasses(state.passes);
+  if (app.got_subcommand("schema")) return RunSchema(state.schema);
   return kBadInput;
 }
 

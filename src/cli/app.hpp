@@ -21,6 +21,7 @@ struct CliState {
   MergeOptions merge;
   PropagateOptions propagate;
   PassesOptions passes;
+  SchemaOptions schema;
 };
 
 /// Declares acsroute's subcommands and options on `app`, bound to the members of `state`

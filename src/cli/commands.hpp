@@ -143,3 +143,13 @@ void SetupPasses(CLI::App& app, PassesOptions& opt);
 int RunPasses(const PassesOptions& opt);
 
 }  // namespace acsroute::cli
+
+namespace acsroute::cli {
+
+struct SchemaOptions {
+  std::string out;  ///< --out: write the schema to this file instead of stdout
+};
+void SetupSchema(CLI::App& app, SchemaOptions& opt);
+int RunSchema(const SchemaOptions& opt);
+
+}  // namespace acsroute::cli

@@ -12,6 +12,7 @@
 #include <functional>
 #include <limits>
 #include <set>
+#include <stdexcept>
 #include <utility>
 
 #include "acsroute/math/angles.hpp"
@@ -474,6 +475,35 @@ Section Section::Child(std::string_view key) const { return Section(Get(key), Pa
 std::optional<Section> Section::OptionalChild(std::string_view key) const {
   if (!Has(key)) return std::nullopt;
   return Child(key);
+}
+
+void Section::AllowOnly(const SectionSpec& spec) const { AllowOnly(spec.Names()); }
+void Section::AllowOnlyFor(const SectionSpec& spec, std::string_view value,
+                           std::string_view context) const {
+  AllowOnlyFor(spec.VariantFor(value).keys, context);
+}
+double Section::Number(const KeySpec& k) const {
+  if (!Has(k.name) && k.default_value.is_number()) return k.default_value.get<double>();
+  return Number(k.name, k.range);
+}
+std::optional<double> Section::OptionalNumber(const KeySpec& k) const {
+  return OptionalNumber(k.name, k.range);
+}
+double Section::Degrees(const KeySpec& k) const { return Number(k) * kRadPerDeg; }
+bool Section::Bool(const KeySpec& k) const {
+  if (!k.default_value.is_boolean())
+    throw std::logic_error(fmt::format("key '{}' declares no boolean default", k.name));
+  return Bool(k.name, k.default_value.get<bool>());
+}
+std::string Section::String(const KeySpec& k) const {
+  if (!Has(k.name) && k.default_value.is_string()) return k.default_value.get<std::string>();
+  return String(k.name);
+}
+std::string Section::Choice(const KeySpec& k, const std::optional<std::string>& fallback) const {
+  if (fallback) return Choice(k.name, k.choices, fallback);
+  if (k.default_value.is_string())
+    return Choice(k.name, k.choices, k.default_value.get<std::string>());
+  return Choice(k.name, k.choices);
 }
 
 std::string Section::ExactlyOne(const std::string& a, const std::string& b) const {

@@ -15,6 +15,7 @@
 #include "acsroute/io/geojson.hpp"
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/json_reader.hpp"
+#include "acsroute/io/scenario_keys.hpp"
 #include "acsroute/math/angles.hpp"
 #include "acsroute/math/work_limits.hpp"
 #include "acsroute/models/controller.hpp"
@@ -45,46 +46,38 @@ EarthModel ParseEarth(const std::optional<Section>& s, bool dated,
   EarthModel earth;
   earth.ellipsoid = dated ? Ellipsoid::Wgs84() : Ellipsoid::Krasovsky1940();
   if (!s) return earth;
-  const std::vector<std::string> eop_keys = {"ut1_minus_utc_s", "polar_motion_x_arcsec",
-                                             "polar_motion_y_arcsec"};
-  const std::vector<std::string> rotation_keys = {"rotation_rate_rad_s", "greenwich_angle_deg"};
-  std::vector<std::string> common = {"model", "mu_m3_s2"};
-  common.insert(common.end(), rotation_keys.begin(), rotation_keys.end());
-  common.insert(common.end(), eop_keys.begin(), eop_keys.end());
-  std::vector<std::string> custom = common;
-  custom.insert(custom.end(), {"semi_major_axis_m", "inverse_flattening", "flattening"});
-  s->AllowOnly(custom);
-  for (const std::string& k : dated ? rotation_keys : eop_keys) {
-    if (!s->Has(k)) continue;
-    throw s->Detail(k, dated ? "the Earth's rotation of a dated scenario comes from "
-                               "\"epoch_utc\" (ERFA's Earth rotation angle): remove the key"
-                             : "applies only to a dated scenario (give \"epoch_utc\")");
+  const SectionSpec& spec = EarthKeys();
+  s->AllowOnly(spec);
+  // The keys of the other kind of scenario: an undated one's rotation, a dated one's EOP.
+  for (const KeySpec& k : spec.keys) {
+    if (!s->Has(k.name) || k.dating != (dated ? Dating::kUndatedOnly : Dating::kDatedOnly))
+      continue;
+    throw s->Detail(k.name, dated ? "the Earth's rotation of a dated scenario comes from "
+                                    "\"epoch_utc\" (ERFA's Earth rotation angle): remove the key"
+                                  : "applies only to a dated scenario (give \"epoch_utc\")");
   }
   if (dated) {
-    eop->ut1_minus_utc = s->Number("ut1_minus_utc_s", EarthOrientationParameters::kUt1MinusUtcRange,
-                                   eop->ut1_minus_utc);
+    eop->ut1_minus_utc = s->Number(spec["ut1_minus_utc_s"]);
     constexpr double kRadPerArcsec = kRadPerDeg / 3600.0;
-    eop->xp = kRadPerArcsec * s->Number("polar_motion_x_arcsec",
-                                        EarthOrientationParameters::kPolarMotionArcsecRange, 0.0);
-    eop->yp = kRadPerArcsec * s->Number("polar_motion_y_arcsec",
-                                        EarthOrientationParameters::kPolarMotionArcsecRange, 0.0);
+    eop->xp = kRadPerArcsec * s->Number(spec["polar_motion_x_arcsec"]);
+    eop->yp = kRadPerArcsec * s->Number(spec["polar_motion_y_arcsec"]);
   }
 
-  const std::string model = s->Choice("model", {"krasovsky1940", "wgs84", "custom"},
-                                      std::string(dated ? "wgs84" : "krasovsky1940"));
+  const std::string model =
+      s->Choice(spec["model"], std::string(dated ? "wgs84" : "krasovsky1940"));
   if (model == "custom") {
-    earth.ellipsoid.a = s->Number("semi_major_axis_m", Ellipsoid::kSemiMajorAxisRange);
+    earth.ellipsoid.a = s->Number(spec["semi_major_axis_m"]);
     const std::string which = s->ExactlyOne("inverse_flattening", "flattening");
     earth.ellipsoid.flattening = which == "flattening"
-                                     ? s->Number("flattening", Range::ClosedOpen(0, 1))
-                                     : 1.0 / s->Number("inverse_flattening", Range::Above(1));
+                                     ? s->Number(spec["flattening"])
+                                     : 1.0 / s->Number(spec["inverse_flattening"]);
   } else {
-    s->AllowOnlyFor(common, fmt::format("\"model\": \"{}\" (only to \"custom\")", model));
+    s->AllowOnlyFor(spec, model, fmt::format("\"model\": \"{}\" (only to \"custom\")", model));
     earth.ellipsoid = model == "wgs84" ? Ellipsoid::Wgs84() : Ellipsoid::Krasovsky1940();
   }
-  earth.mu = s->Number("mu_m3_s2", Range::Above(0), 3.986004418e14);
-  earth.rotation_rate = s->Number("rotation_rate_rad_s", Range::AtLeast(0), 7.292115e-5);
-  earth.greenwich_angle_t0 = s->Degrees("greenwich_angle_deg", Range::Closed(-360, 360), 0.0);
+  earth.mu = s->Number(spec["mu_m3_s2"]);
+  earth.rotation_rate = s->Number(spec["rotation_rate_rad_s"]);
+  earth.greenwich_angle_t0 = s->Degrees(spec["greenwich_angle_deg"]);
   return earth;
 }
 
@@ -97,7 +90,9 @@ double MeanFromTrueAnomaly(double nu, double e) {
 
 // A number of an OMM, which Space-Track writes as a JSON string ("15.49") and CelesTrak as a
 // JSON number.
-double OmmNumber(const Section& s, const std::string& key, const Range& range) {
+double OmmNumber(const Section& s, const KeySpec& k) {
+  const std::string& key = k.name;
+  const Range& range = k.range;
   if (!s.Has(key) || !s.Get(key).is_string()) return s.Number(key, range);
   const std::string text = s.Get(key).get<std::string>();
   char* end = nullptr;
@@ -115,44 +110,19 @@ Orbit ParseSgp4Orbit(const Section& s, const EarthModel& earth, const Epoch& epo
     if (s.Has("line1") || s.Has("line2"))
       throw s.Detail("omm", "give either \"line1\" and \"line2\" or \"omm\", not both");
     const Section o = s.Child("omm");
-    o.AllowOnly({"OBJECT_NAME",
-                 "OBJECT_ID",
-                 "NORAD_CAT_ID",
-                 "EPOCH",
-                 "MEAN_MOTION",
-                 "ECCENTRICITY",
-                 "INCLINATION",
-                 "RA_OF_ASC_NODE",
-                 "ARG_OF_PERICENTER",
-                 "MEAN_ANOMALY",
-                 "BSTAR",
-                 "MEAN_MOTION_DOT",
-                 "MEAN_MOTION_DDOT",
-                 "CCSDS_OMM_VERS",
-                 "COMMENT",
-                 "CREATION_DATE",
-                 "ORIGINATOR",
-                 "CENTER_NAME",
-                 "REF_FRAME",
-                 "TIME_SYSTEM",
-                 "MEAN_ELEMENT_THEORY",
-                 "EPHEMERIS_TYPE",
-                 "CLASSIFICATION_TYPE",
-                 "ELEMENT_SET_NO",
-                 "REV_AT_EPOCH"});
-    auto require = [&](const char* key, const char* value) {
+    const SectionSpec& omm = OmmKeys();
+    o.AllowOnly(omm);
+    // The keys whose one choice says that the elements are SGP4's.
+    for (const char* key : {"REF_FRAME", "TIME_SYSTEM", "MEAN_ELEMENT_THEORY"}) {
+      const std::string& value = omm[key].choices.front();
       if (o.Has(key) && o.String(key) != value)
         throw o.Error(key, fmt::format("\"{}\" (SGP4 mean elements)", value),
                       "\"" + o.String(key) + "\"");
-    };
-    require("REF_FRAME", "TEME");
-    require("TIME_SYSTEM", "UTC");
-    require("MEAN_ELEMENT_THEORY", "SGP4");
-    el.name = o.String("OBJECT_NAME", "");
+    }
+    el.name = o.String(omm["OBJECT_NAME"]);
     if (o.Has("NORAD_CAT_ID"))
-      el.catalog_number =
-          static_cast<int>(OmmNumber(o, "NORAD_CAT_ID", Range::Closed(0, 999999999)));
-    std::string when = o.String("EPOCH");
+      el.catalog_number = static_cast<int>(OmmNumber(o, omm["NORAD_CAT_ID"]));
+    std::string when = o.String(omm["EPOCH"]);
     if (!when.empty() && when.back() != 'Z') when += "Z";  // OMM epochs are UTC without a zone
     UtcInstant u;
     try {
@@ -163,21 +133,19 @@ Orbit ParseSgp4Orbit(const Section& s, const EarthModel& earth, const Epoch& epo
     el.epoch_jd = u.jd1;
     el.epoch_jd_fraction = u.jd2;
     constexpr double kRevPerDay = 2.0 * kPi / 1440.0;  // [rad/min] per rev/day
-    el.mean_motion = kRevPerDay * OmmNumber(o, "MEAN_MOTION", Range::Above(0));
-    el.eccentricity = OmmNumber(o, "ECCENTRICITY", Range::ClosedOpen(0, 1));
-    el.inclination = kRadPerDeg * OmmNumber(o, "INCLINATION", Range::Closed(0, 180));
-    el.raan = kRadPerDeg * OmmNumber(o, "RA_OF_ASC_NODE", Range::Closed(-360, 360));
-    el.arg_perigee = kRadPerDeg * OmmNumber(o, "ARG_OF_PERICENTER", Range::Closed(-360, 360));
-    el.mean_anomaly = kRadPerDeg * OmmNumber(o, "MEAN_ANOMALY", Range::Closed(-360, 360));
-    el.bstar = o.Has("BSTAR") ? OmmNumber(o, "BSTAR", Range::Closed(-1, 1)) : 0.0;
-    el.mean_motion_dot =
-        o.Has("MEAN_MOTION_DOT") ? OmmNumber(o, "MEAN_MOTION_DOT", Range::Any()) : 0.0;
-    el.mean_motion_ddot =
-        o.Has("MEAN_MOTION_DDOT") ? OmmNumber(o, "MEAN_MOTION_DDOT", Range::Any()) : 0.0;
+    el.mean_motion = kRevPerDay * OmmNumber(o, omm["MEAN_MOTION"]);
+    el.eccentricity = OmmNumber(o, omm["ECCENTRICITY"]);
+    el.inclination = kRadPerDeg * OmmNumber(o, omm["INCLINATION"]);
+    el.raan = kRadPerDeg * OmmNumber(o, omm["RA_OF_ASC_NODE"]);
+    el.arg_perigee = kRadPerDeg * OmmNumber(o, omm["ARG_OF_PERICENTER"]);
+    el.mean_anomaly = kRadPerDeg * OmmNumber(o, omm["MEAN_ANOMALY"]);
+    el.bstar = o.Has("BSTAR") ? OmmNumber(o, omm["BSTAR"]) : 0.0;
+    el.mean_motion_dot = o.Has("MEAN_MOTION_DOT") ? OmmNumber(o, omm["MEAN_MOTION_DOT"]) : 0.0;
+    el.mean_motion_ddot = o.Has("MEAN_MOTION_DDOT") ? OmmNumber(o, omm["MEAN_MOTION_DDOT"]) : 0.0;
   } else {
     const std::string l1 = s.String("line1"), l2 = s.String("line2");
     try {
-      el = ParseTle(l1, l2, s.String("name", ""));
+      el = ParseTle(l1, l2, s.String(OrbitKeys()["name"]));
     } catch (const TleError& e) {
       const std::string field = e.field();
       throw s.Detail(field.rfind("line 2", 0) == 0 ? "line2" : "line1", e.what());
@@ -208,38 +176,10 @@ Orbit ParseSgp4Orbit(const Section& s, const EarthModel& earth, const Epoch& epo
 }
 
 Orbit ParseOrbit(const Section& s, const EarthModel& earth, const std::optional<Epoch>& epoch) {
-  const std::vector<std::string> circular = {
-      "type", "radius_m", "altitude_m", "inclination_deg", "raan_deg", "arg_latitude_deg", "frame"};
-  const std::vector<std::string> keplerian = {
-      "type",     "semi_major_axis_m", "eccentricity",     "inclination_deg",
-      "raan_deg", "arg_perigee_deg",   "mean_anomaly_deg", "true_anomaly_deg",
-      "frame"};
-  const std::vector<std::string> kepler_j2 = {"type",
-                                              "semi_major_axis_m",
-                                              "altitude_m",
-                                              "eccentricity",
-                                              "inclination_deg",
-                                              "sun_synchronous",
-                                              "raan_deg",
-                                              "ltan_h",
-                                              "arg_perigee_deg",
-                                              "mean_anomaly_deg",
-                                              "true_anomaly_deg",
-                                              "j2",
-                                              "frame"};
-  const std::vector<std::string> tle = {"type", "name", "line1", "line2", "omm"};
-  std::vector<std::string> all;
-  for (const auto* list : {&circular, &keplerian, &kepler_j2, &tle})
-    for (const auto& k : *list)
-      if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
-  s.AllowOnly(all);
-
-  const std::string type = s.Choice("type", {"circular", "keplerian", "kepler_j2", "tle"});
-  const auto& allowed = type == "circular"    ? circular
-                        : type == "keplerian" ? keplerian
-                        : type == "kepler_j2" ? kepler_j2
-                                              : tle;
-  s.AllowOnlyFor(allowed, fmt::format("\"type\": \"{}\"", type));
+  const SectionSpec& spec = OrbitKeys();
+  s.AllowOnly(spec);
+  const std::string type = s.Choice(spec["type"]);
+  s.AllowOnlyFor(spec, type, fmt::format("\"type\": \"{}\"", type));
   if (type == "tle") {
     if (!epoch)
       throw s.Detail("type",
@@ -253,28 +193,27 @@ Orbit ParseOrbit(const Section& s, const EarthModel& earth, const std::optional<
   Eigen::Matrix3d R_I_F = Eigen::Matrix3d::Identity();
   if (s.Has("frame") && !epoch)
     throw s.Detail("frame", "applies only to a dated scenario (give \"epoch_utc\")");
-  if (epoch && s.Choice("frame", {"cirs", "gcrs"}, std::string("cirs")) == "cirs")
-    R_I_F = EarthOrientationAt(*epoch, 0.0).R_I_CIRS;
+  if (epoch && s.Choice(spec["frame"]) == "cirs") R_I_F = EarthOrientationAt(*epoch, 0.0).R_I_CIRS;
   const double a_eq = earth.ellipsoid.a;
-  const Range angle = Range::Closed(-360, 360);
+  const KeySpec& altitude = spec["altitude_m"];
+  const KeySpec& inclination_deg = spec["inclination_deg"];
 
   if (type == "kepler_j2") {
     KeplerJ2::Parameters par;
     par.mu = earth.mu;
     par.equatorial_radius = a_eq;
-    par.j2 = s.Number("j2", Range::Closed(0, 0.1), par.j2);
+    par.j2 = s.Number(spec["j2"]);
     KeplerElements el;
     const std::string size_key = s.ExactlyOne("semi_major_axis_m", "altitude_m");
-    el.semi_major_axis = size_key == "semi_major_axis_m"
-                             ? s.Number("semi_major_axis_m", Range::Above(0))
-                             : a_eq + s.Number("altitude_m", Range::Any());
-    el.eccentricity = s.Number("eccentricity", Range::ClosedOpen(0, 1), 0.0);
+    el.semi_major_axis = size_key == "semi_major_axis_m" ? s.Number(spec["semi_major_axis_m"])
+                                                         : a_eq + s.Number(altitude);
+    el.eccentricity = s.Number(spec["eccentricity"]);
     if (el.semi_major_axis * (1 - el.eccentricity) < a_eq)
       throw s.Detail(size_key,
                      fmt::format("orbit below the surface: perigee radius {:.3f} km < "
                                  "equatorial radius a = {:.3f} km",
                                  el.semi_major_axis * (1 - el.eccentricity) / 1e3, a_eq / 1e3));
-    const bool sso = s.Bool("sun_synchronous", false);
+    const bool sso = s.Bool(spec["sun_synchronous"]);
     if (sso) {
       if (s.Has("inclination_deg"))
         throw s.Detail("inclination_deg",
@@ -285,7 +224,7 @@ Orbit ParseOrbit(const Section& s, const EarthModel& earth, const std::optional<
         throw s.Detail(size_key, e.what());
       }
     } else {
-      el.inclination = s.Degrees("inclination_deg", Range::Closed(0, 180));
+      el.inclination = s.Degrees(inclination_deg);
     }
     s.AtMostOne("raan_deg", "ltan_h");
     if (s.Has("ltan_h")) {
@@ -293,7 +232,7 @@ Orbit ParseOrbit(const Section& s, const EarthModel& earth, const std::optional<
         throw s.Detail("ltan_h",
                        "the local time of the node needs a dated scenario (give "
                        "\"epoch_utc\")");
-      const double ltan = s.Number("ltan_h", Range::ClosedOpen(0, 24));
+      const double ltan = s.Number(spec["ltan_h"]);
       // In the CIRS the Greenwich meridian is at ERA, and the mean Sun's Greenwich hour angle
       // is UT1 - 12 h (mean solar time is UT1): its right ascension there is ERA - (UT1 - 12 h).
       const TimeScales t0 = ScalesAt(*epoch, 0.0);
@@ -302,19 +241,19 @@ Orbit ParseOrbit(const Section& s, const EarthModel& earth, const std::optional<
           EarthOrientationAt(*epoch, 0.0).era - 2.0 * kPi * (ut1_day_fraction - 0.5);
       el.raan = RaanForLocalTimeOfAscendingNode(ltan, mean_sun_ra);
     } else {
-      el.raan = s.Degrees("raan_deg", angle, 0.0);
+      el.raan = s.Degrees(spec["raan_deg"]);
     }
-    el.arg_perigee = s.Degrees("arg_perigee_deg", angle, 0.0);
+    el.arg_perigee = s.Degrees(spec["arg_perigee_deg"]);
     s.AtMostOne("mean_anomaly_deg", "true_anomaly_deg");
     el.mean_anomaly =
         s.Has("true_anomaly_deg")
-            ? MeanFromTrueAnomaly(s.Degrees("true_anomaly_deg", angle), el.eccentricity)
-            : s.Degrees("mean_anomaly_deg", angle, 0.0);
+            ? MeanFromTrueAnomaly(s.Degrees(spec["true_anomaly_deg"]), el.eccentricity)
+            : s.Degrees(spec["mean_anomaly_deg"]);
     return Orbit::MeanJ2(std::make_shared<const KeplerJ2>(el, par), R_I_F);
   }
 
-  const double inclination = s.Degrees("inclination_deg", Range::Closed(0, 180));
-  const double raan = s.Degrees("raan_deg", angle, 0.0);
+  const double inclination = s.Degrees(inclination_deg);
+  const double raan = s.Degrees(spec["raan_deg"]);
 
   // An orbit reaching below the ellipsoid's equator is reported at the key that sets it.
   auto check_perigee = [&](double r_p, std::string_view key) {
@@ -326,20 +265,24 @@ Orbit ParseOrbit(const Section& s, const EarthModel& earth, const std::optional<
 
   if (type == "circular") {
     const std::string size_key = s.ExactlyOne("radius_m", "altitude_m");
-    const double radius = size_key == "radius_m" ? s.Number("radius_m", Range::Above(0))
-                                                 : a_eq + s.Number("altitude_m", Range::Any());
-    const double u0 = s.Degrees("arg_latitude_deg", angle, 0.0);
+    const double radius =
+        size_key == "radius_m" ? s.Number(spec["radius_m"]) : a_eq + s.Number(altitude);
+    const double u0 = s.Degrees(spec["arg_latitude_deg"]);
     check_perigee(radius, size_key);
     return Orbit::Circular(earth.mu, radius, inclination, raan, u0, R_I_F);
   }
+  // "keplerian": the size and the eccentricity are required (the table's eccentricity default
+  // is that of "kepler_j2").
+  const KeySpec& eccentricity = spec["eccentricity"];
   KeplerElements el;
-  el.semi_major_axis = s.Number("semi_major_axis_m", Range::Above(0));
-  el.eccentricity = s.Number("eccentricity", Range::ClosedOpen(0, 1));
+  el.semi_major_axis = s.Number(spec["semi_major_axis_m"]);
+  el.eccentricity = s.Number(eccentricity.name, eccentricity.range);
   el.inclination = inclination;
   el.raan = raan;
-  el.arg_perigee = s.Degrees("arg_perigee_deg", angle, 0.0);
+  el.arg_perigee = s.Degrees(spec["arg_perigee_deg"]);
   const std::string anomaly = s.ExactlyOne("mean_anomaly_deg", "true_anomaly_deg");
-  const double value = s.Degrees(anomaly, angle);
+  const KeySpec& anomaly_key = spec[anomaly];
+  const double value = s.Degrees(anomaly_key.name, anomaly_key.range);
   el.mean_anomaly =
       anomaly == "mean_anomaly_deg" ? value : MeanFromTrueAnomaly(value, el.eccentricity);
   check_perigee(el.semi_major_axis * (1.0 - el.eccentricity), "");
@@ -348,10 +291,11 @@ Orbit ParseOrbit(const Section& s, const EarthModel& earth, const std::optional<
 
 // A 3x3 inertia matrix (rows) with entries in Spacecraft::kInertiaEntryRange, symmetric to a
 // relative 1e-9 of its largest entry, returned exactly symmetrised.
-Eigen::Matrix3d ReadSymmetric3(const Section& s, const std::string& key) {
+Eigen::Matrix3d ReadSymmetric3(const Section& s, const KeySpec& k) {
+  const std::string& key = k.name;
   const Eigen::Matrix3d M = ReadMatrix3(s.Get(key), s.file(), s.PathOf(key));
   // Entries in range before any arithmetic on them: 1e308 would overflow the eigenvalues.
-  const Range& entry = Spacecraft::kInertiaEntryRange;
+  const Range& entry = k.range;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       if (!entry.Contains(M(i, j)))
@@ -373,7 +317,7 @@ Eigen::Matrix3d ReadSymmetric3(const Section& s, const std::string& key) {
 
 Eigen::Matrix3d ParseInertia(const Section& s) {
   const std::string key = "inertia_kg_m2";
-  const Eigen::Matrix3d Js = ReadSymmetric3(s, key);
+  const Eigen::Matrix3d Js = ReadSymmetric3(s, SatelliteKeys()[key]);
   // Ascending eigenvalues: the principal moments J_1 <= J_2 <= J_3.
   const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(Js).eigenvalues();
   const std::string moments =
@@ -389,10 +333,11 @@ Eigen::Matrix3d ParseInertia(const Section& s) {
 }
 
 Camera ParseCamera(const Section& s) {
-  s.AllowOnly({"focal_length_m", "image_velocity_m_s", "R_BC", "q_BC_wxyz"});
+  const SectionSpec& spec = CameraKeys();
+  s.AllowOnly(spec);
   Camera cam;
-  cam.focal_length = s.Number("focal_length_m", Range::Above(0));
-  cam.image_velocity = s.Number("image_velocity_m_s", Range::Above(0));
+  cam.focal_length = s.Number(spec["focal_length_m"]);
+  cam.image_velocity = s.Number(spec["image_velocity_m_s"]);
   s.AtMostOne("R_BC", "q_BC_wxyz");
   if (s.Has("R_BC")) {
     const Eigen::Matrix3d R = ReadMatrix3(s.Get("R_BC"), s.file(), s.PathOf("R_BC"));
@@ -406,8 +351,8 @@ Camera ParseCamera(const Section& s) {
                     fmt::format("determinant {:.6g} (a reflection)", det));
     cam.R_BC = R;
   } else if (s.Has("q_BC_wxyz")) {
-    const auto q = ReadNumbers(s.Get("q_BC_wxyz"), s.file(), s.PathOf("q_BC_wxyz"), 4,
-                               "a unit quaternion [w, x, y, z]");
+    const auto q = ReadNumbers(s.Get("q_BC_wxyz"), s.file(), s.PathOf("q_BC_wxyz"),
+                               spec["q_BC_wxyz"].size, "a unit quaternion [w, x, y, z]");
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     if (std::abs(norm - 1.0) > 1e-6)
       throw s.Error("q_BC_wxyz", "a unit quaternion [w, x, y, z] (norm within 1e-6 of 1)",
@@ -419,25 +364,31 @@ Camera ParseCamera(const Section& s) {
 }
 
 Wheels ParseWheels(const Section& s) {
-  s.AllowOnly({"max_torque_Nm", "min_torque_Nm", "max_momentum_Nms"});
+  const SectionSpec& spec = WheelsKeys();
+  s.AllowOnly(spec);
   Wheels w;
-  w.max_torque = s.Number("max_torque_Nm", Range::Above(0));
-  w.min_torque = s.Number("min_torque_Nm", Range::ClosedOpen(0, w.max_torque), 0.0);
-  w.max_momentum = s.Number("max_momentum_Nms", Range::Above(0));
+  w.max_torque = s.Number(spec["max_torque_Nm"]);
+  // The table's range [0, inf) with the upper bound the loader adds: below max_torque_Nm.
+  const KeySpec& min_torque = spec["min_torque_Nm"];
+  w.min_torque = s.Number(min_torque.name, Range::ClosedOpen(min_torque.range.lo, w.max_torque),
+                          min_torque.default_value.get<double>());
+  w.max_momentum = s.Number(spec["max_momentum_Nms"]);
   return w;
 }
 
 // The wheels' limits come back through `wheels`: the assembly (layout) is built from them and
 // the "simulation" section's layout keys (ParseSimulation).
 Spacecraft ParseSatellite(const Section& s, Wheels* wheels) {
-  s.AllowOnly({"inertia_kg_m2", "camera", "wheels", "initial_total_momentum_Nms"});
+  const SectionSpec& spec = SatelliteKeys();
+  s.AllowOnly(spec);
   Spacecraft sc;
   sc.J_B = ParseInertia(s);
   sc.camera = ParseCamera(s.Child("camera"));
   *wheels = ParseWheels(s.Child("wheels"));
   if (s.Has("initial_total_momentum_Nms")) {
     const std::string key = "initial_total_momentum_Nms";
-    const auto h = ReadNumbers(s.Get(key), s.file(), s.PathOf(key), 3, "a vector [x, y, z] in I");
+    const auto h =
+        ReadNumbers(s.Get(key), s.file(), s.PathOf(key), spec[key].size, "a vector [x, y, z] in I");
     sc.initial_total_momentum_I = Eigen::Vector3d(h[0], h[1], h[2]);
   }
   return sc;
@@ -446,12 +397,12 @@ Spacecraft ParseSatellite(const Section& s, Wheels* wheels) {
 // [latitude, longitude] in degrees -> radians.
 LatLon ReadLatLon(const json& v, const std::string& file, const std::string& path) {
   const auto ll = ReadNumbers(v, file, path, 2, "a point [latitude_deg, longitude_deg]");
-  if (!Range::Closed(-90, 90).Contains(ll[0])) {
+  if (!kLatitudeDegRange.Contains(ll[0])) {
     std::string found = Num(ll[0]);
     if (std::abs(ll[1]) <= 90) found += " (points are [latitude, longitude], latitude first)";
     throw InputError(file, JsonPathIndex(path, 0), "a latitude in [-90, 90]", found);
   }
-  if (!Range::Closed(-180, 180).Contains(ll[1]))
+  if (!kLongitudeDegRange.Contains(ll[1]))
     throw InputError(file, JsonPathIndex(path, 1), "a longitude in [-180, 180]", Num(ll[1]));
   return {ll[0] * kRadPerDeg, ll[1] * kRadPerDeg};
 }
@@ -459,26 +410,19 @@ LatLon ReadLatLon(const json& v, const std::string& file, const std::string& pat
 std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
                                         const std::filesystem::path& base_dir) {
   // "start": "auto" (every type): the imaging start is chosen by the tool (ParseScenario).
-  const std::vector<std::string> paper = {
-      "type", "alpha_rad", "k", "l", "start_latitude_deg", "end_latitude_deg", "start"};
-  const std::vector<std::string> waypoints = {"type", "points_deg", "start"};
-  const std::vector<std::string> geojson = {"type", "file", "start"};
-  const std::vector<std::string> geodesic = {"type", "from_deg", "to_deg", "start"};
-  std::vector<std::string> all = paper;
-  all.insert(all.end(), {"points_deg", "file", "from_deg", "to_deg"});
-  s.AllowOnly(all);
-  if (s.Has("start")) s.Choice("start", {"auto"});
-  const std::string type = s.Choice("type", {"paper", "waypoints", "geojson", "geodesic"});
+  const SectionSpec& spec = RouteKeys();
+  s.AllowOnly(spec);
+  if (s.Has("start")) s.Choice(spec["start"]);
+  const std::string type = s.Choice(spec["type"]);
   const std::string context = fmt::format("\"type\": \"{}\"", type);
+  s.AllowOnlyFor(spec, type, context);
 
   if (type == "paper") {
-    s.AllowOnlyFor(paper, context);
-    const double alpha = s.Number("alpha_rad", Range::Any());
-    const double k = s.Number("k", Range::Above(0));
-    const double l = s.Number("l", Range::Any());
-    const Range lat = Range::Open(-90, 90);
-    const double start_deg = s.Number("start_latitude_deg", lat);
-    const double end_deg = s.Number("end_latitude_deg", lat, -89.0);
+    const double alpha = s.Number(spec["alpha_rad"]);
+    const double k = s.Number(spec["k"]);
+    const double l = s.Number(spec["l"]);
+    const double start_deg = s.Number(spec["start_latitude_deg"]);
+    const double end_deg = s.Number(spec["end_latitude_deg"]);
     if (!(end_deg < start_deg))
       throw s.Error("end_latitude_deg",
                     fmt::format("a latitude below start_latitude_deg = {} (the paper's route "
@@ -495,14 +439,14 @@ std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
   }
 
   if (type == "waypoints") {
-    s.AllowOnlyFor(waypoints, context);
     const json& pts = s.Get("points_deg");
     const std::string path = s.PathOf("points_deg");
-    const std::string expected = fmt::format(
-        "at least {} waypoints [[latitude_deg, longitude_deg], ...]", kMinSplineWaypoints);
+    const std::size_t min_points = spec["points_deg"].size;
+    const std::string expected =
+        fmt::format("at least {} waypoints [[latitude_deg, longitude_deg], ...]", min_points);
     if (!pts.is_array()) throw InputError(s.file(), path, expected, DescribeJsonValue(pts));
-    if (pts.size() < std::size_t(kMinSplineWaypoints))
-      throw InputError(s.file(), path, fmt::format("at least {} waypoints", kMinSplineWaypoints),
+    if (pts.size() < min_points)
+      throw InputError(s.file(), path, fmt::format("at least {} waypoints", min_points),
                        fmt::format("{}", pts.size()));
     std::vector<LatLon> w;
     for (std::size_t i = 0; i < pts.size(); ++i)
@@ -515,8 +459,7 @@ std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
   }
 
   if (type == "geojson") {
-    s.AllowOnlyFor(geojson, context);
-    const std::string given = s.String("file");
+    const std::string given = s.String(spec["file"]);
     if (given.empty()) throw s.Error("file", "a path to a GeoJSON file", "an empty string");
     std::filesystem::path route_path(given);
     if (route_path.is_relative()) route_path = (base_dir / route_path).lexically_normal();
@@ -537,7 +480,6 @@ std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
     }
   }
 
-  s.AllowOnlyFor(geodesic, context);
   const LatLon from = ReadLatLon(s.Get("from_deg"), s.file(), s.PathOf("from_deg"));
   const LatLon to = ReadLatLon(s.Get("to_deg"), s.file(), s.PathOf("to_deg"));
   try {
@@ -552,14 +494,15 @@ std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
 Imaging ParseImaging(const std::optional<Section>& s, const std::optional<Epoch>& epoch) {
   Imaging im;
   if (!s) return im;
-  s->AllowOnly({"start_s", "start_utc", "duration_s", "sample_interval_s", "step_s"});
+  const SectionSpec& spec = ImagingKeys();
+  s->AllowOnly(spec);
   s->AtMostOne("start_s", "start_utc");
-  im.start = s->Number("start_s", ReferenceOptions::kStartRange, 0.0);
+  im.start = s->Number(spec["start_s"]);
   if (s->Has("start_utc")) {
     if (!epoch)
       throw s->Detail("start_utc", "applies only to a dated scenario (give \"epoch_utc\")");
-    const std::string text = s->String("start_utc");
-    if (text == "auto") {
+    const std::string text = s->String(spec["start_utc"]);
+    if (text == spec["start_utc"].choices.front()) {  // "auto"
       im.auto_start = true;
     } else {
       UtcInstant u;
@@ -575,12 +518,12 @@ Imaging ParseImaging(const std::optional<Section>& s, const std::optional<Epoch>
                        fmt::format("{} ({:.3f} s before it)", text, -im.start));
     }
   }
-  im.duration = s->OptionalNumber("duration_s", ReferenceOptions::kDurationRange).value_or(NAN);
-  im.sample_interval = s->Number("sample_interval_s", ReferenceOptions::kSampleIntervalRange, 0.1);
+  im.duration = s->OptionalNumber(spec["duration_s"]).value_or(NAN);
+  im.sample_interval = s->Number(spec["sample_interval_s"]);
   // Default step: 0.1 s, but never coarser than the sampling.
   im.step = std::min(0.1, im.sample_interval);
   if (s->Has("step_s")) {
-    im.step = s->Number("step_s", ReferenceOptions::kStepRange);
+    im.step = s->Number(spec["step_s"]);
     if (im.step > im.sample_interval)
       throw s->Error(
           "step_s",
@@ -593,25 +536,21 @@ Imaging ParseImaging(const std::optional<Section>& s, const std::optional<Epoch>
 Limits ParseLimits(const std::optional<Section>& s, bool dated) {
   Limits lim;
   if (!s) return lim;
-  s->AllowOnly({"max_off_nadir_deg", "min_sin_zeta", "min_sun_elevation_deg",
-                "max_reference_samples", "max_reference_steps", "max_simulation_steps"});
+  const SectionSpec& spec = LimitsKeys();
+  s->AllowOnly(spec);
   if (s->Has("min_sun_elevation_deg")) {
     if (!dated)
       throw s->Detail("min_sun_elevation_deg",
                       "applies only to a dated scenario (give \"epoch_utc\": the Sun's place "
                       "needs a date)");
-    lim.min_sun_elevation = s->Degrees("min_sun_elevation_deg", Range::Closed(-90, 90));
+    lim.min_sun_elevation = s->Degrees(spec["min_sun_elevation_deg"]);
   }
-  lim.max_off_nadir = s->Degrees("max_off_nadir_deg", ReferenceOptions::kMaxOffNadirDegRange, 45.0);
-  lim.min_sin_zeta =
-      s->Number("min_sin_zeta", ReferenceOptions::kMinSinZetaRange, std::sqrt(3.0) / 2.0);
+  lim.max_off_nadir = s->Degrees(spec["max_off_nadir_deg"]);
+  lim.min_sin_zeta = s->Number(spec["min_sin_zeta"]);
   WorkLimits& w = lim.work;
-  w.max_reference_samples =
-      s->Number("max_reference_samples", WorkLimits::kCapRange, w.max_reference_samples);
-  w.max_reference_steps =
-      s->Number("max_reference_steps", WorkLimits::kCapRange, w.max_reference_steps);
-  w.max_simulation_steps =
-      s->Number("max_simulation_steps", WorkLimits::kCapRange, w.max_simulation_steps);
+  w.max_reference_samples = s->Number(spec["max_reference_samples"]);
+  w.max_reference_steps = s->Number(spec["max_reference_steps"]);
+  w.max_simulation_steps = s->Number(spec["max_simulation_steps"]);
   return lim;
 }
 
@@ -650,27 +589,28 @@ void CheckScenarioWork(const Scenario& sc, const std::optional<Section>& imaging
 DisturbanceModel ParseDisturbances(const std::optional<Section>& s, const Eigen::Matrix3d& J_B) {
   DisturbanceModel d;
   if (!s) return d;
-  s->AllowOnly({"gravity_gradient", "aerodynamic", "inertia_error_kg_m2"});
-  d.gravity_gradient = s->Bool("gravity_gradient", true);
+  const SectionSpec& spec = DisturbancesKeys();
+  s->AllowOnly(spec);
+  d.gravity_gradient = s->Bool(spec["gravity_gradient"]);
   if (const auto a = s->OptionalChild("aerodynamic")) {
-    a->AllowOnly({"enabled", "drag_coefficient", "area_m2", "cp_offset_m", "cp_direction_B",
-                  "density_model", "density_kg_m3"});
+    const SectionSpec& aero = AerodynamicKeys();
+    a->AllowOnly(aero);
     AerodynamicModel& m = d.aerodynamic;
-    m.enabled = a->Bool("enabled", true);
-    m.drag_coefficient = a->Number("drag_coefficient", Range::Closed(0, 10), m.drag_coefficient);
-    m.area = a->Number("area_m2", Range::Closed(0, 1e4), m.area);
-    m.cp_offset = a->Number("cp_offset_m", Range::Closed(0, 100), m.cp_offset);
+    m.enabled = a->Bool(aero["enabled"]);
+    m.drag_coefficient = a->Number(aero["drag_coefficient"]);
+    m.area = a->Number(aero["area_m2"]);
+    m.cp_offset = a->Number(aero["cp_offset_m"]);
     if (a->Has("cp_direction_B")) {
       const std::string key = "cp_direction_B";
-      const auto e = ReadNumbers(a->Get(key), a->file(), a->PathOf(key), 3, "a vector [x, y, z]");
+      const auto e =
+          ReadNumbers(a->Get(key), a->file(), a->PathOf(key), aero[key].size, "a vector [x, y, z]");
       const Eigen::Vector3d v(e[0], e[1], e[2]);
       if (!(v.norm() > 0)) throw a->Error(key, "a non-zero direction", "[0, 0, 0]");
       m.cp_direction_B = v.normalized();
     }
-    const std::string model =
-        a->Choice("density_model", {"exponential", "fixed"}, std::string("exponential"));
+    const std::string model = a->Choice(aero["density_model"]);
     if (model == "fixed") {
-      m.fixed_density = a->Number("density_kg_m3", Range::Closed(0, 2));
+      m.fixed_density = a->Number(aero["density_kg_m3"]);
     } else if (a->Has("density_kg_m3")) {
       throw a->Detail("density_kg_m3",
                       "applies only with \"density_model\": \"fixed\" (the exponential model "
@@ -679,7 +619,7 @@ DisturbanceModel ParseDisturbances(const std::optional<Section>& s, const Eigen:
   }
   if (s->Has("inertia_error_kg_m2")) {
     const std::string key = "inertia_error_kg_m2";
-    d.inertia_error_B = ReadSymmetric3(*s, key);
+    d.inertia_error_B = ReadSymmetric3(*s, DisturbancesKeys()[key]);
     const double m0 =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J_B + d.inertia_error_B).eigenvalues()(0);
     if (!(m0 > 0))
@@ -695,17 +635,18 @@ ControllerOptions ParseControl(const std::optional<Section>& s, bool* gains_give
   ControllerOptions c;
   *gains_given = false;
   if (!s) return c;
-  s->AllowOnly({"k_a_Nm", "k_omega_Nms", "rate_Hz", "disturbances_known"});
+  const SectionSpec& spec = ControlKeys();
+  s->AllowOnly(spec);
   if (s->Has("k_a_Nm") != s->Has("k_omega_Nms"))
     throw InputError(s->file(), s->path(), "both 'k_a_Nm' and 'k_omega_Nms' or neither",
                      s->Has("k_a_Nm") ? "only 'k_a_Nm'" : "only 'k_omega_Nms'");
   if (s->Has("k_a_Nm")) {
-    c.k_a = s->Number("k_a_Nm", ControllerOptions::kGainRange);
-    c.k_omega = s->Number("k_omega_Nms", ControllerOptions::kGainRange);
+    c.k_a = s->Number(spec["k_a_Nm"]);
+    c.k_omega = s->Number(spec["k_omega_Nms"]);
     *gains_given = true;
   }
-  c.rate = s->Number("rate_Hz", ControllerOptions::kRateRange, c.rate);
-  c.disturbances_known = s->Bool("disturbances_known", false);
+  c.rate = s->Number(spec["rate_Hz"]);
+  c.disturbances_known = s->Bool(spec["disturbances_known"]);
   return c;
 }
 
@@ -717,34 +658,32 @@ SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels&
   SimulationOptions o;
   *assembly = WheelAssembly::ThreeAxis(wheels);
   if (!s) return o;
-  s->AllowOnly({"integrator", "step_s", "rel_tol", "output_interval_s",
-                "initial_attitude_error_deg", "initial_rate_error_rad_s", "open_loop", "wheels",
-                "pyramid_elevation_deg", "wheel_axes_B", "quantization_Nm"});
-  o.integrator = s->Choice("integrator", {"rk4", "dormand_prince"}, std::string("rk4")) == "rk4"
-                     ? Integrator::kRk4
-                     : Integrator::kDormandPrince;
-  o.step = s->Number("step_s", SimulationOptions::kStepRange, o.step);
-  o.rel_tol = s->Number("rel_tol", SimulationOptions::kRelTolRange, o.rel_tol);
-  o.output_interval =
-      s->Number("output_interval_s", SimulationOptions::kOutputIntervalRange, o.output_interval);
+  const SectionSpec& spec = SimulationKeys();
+  s->AllowOnly(spec);
+  o.integrator =
+      s->Choice(spec["integrator"]) == "rk4" ? Integrator::kRk4 : Integrator::kDormandPrince;
+  o.step = s->Number(spec["step_s"]);
+  o.rel_tol = s->Number(spec["rel_tol"]);
+  o.output_interval = s->Number(spec["output_interval_s"]);
   auto vec3 = [&](const std::string& key, double scale, Eigen::Vector3d* out) {
     if (!s->Has(key)) return;
-    const auto v = ReadNumbers(s->Get(key), s->file(), s->PathOf(key), 3, "a vector [1, 2, 3]");
+    const auto v =
+        ReadNumbers(s->Get(key), s->file(), s->PathOf(key), spec[key].size, "a vector [1, 2, 3]");
     *out = scale * Eigen::Vector3d(v[0], v[1], v[2]);
   };
   vec3("initial_attitude_error_deg", kRadPerDeg, &o.initial_attitude_error);
   vec3("initial_rate_error_rad_s", 1.0, &o.initial_rate_error);
-  o.open_loop = s->Bool("open_loop", false);
-  const std::string kind =
-      s->Choice("wheels", {"three_axis", "pyramid4", "custom"}, std::string("three_axis"));
+  o.open_loop = s->Bool(spec["open_loop"]);
+  const std::string kind = s->Choice(spec["wheels"]);
   if (kind != "custom" && s->Has("wheel_axes_B"))
     throw s->Detail("wheel_axes_B", "applies only with \"wheels\": \"custom\"");
   if (kind == "custom") {
     // One row per wheel: its spin direction in B (normalised here).
     const std::string key = "wheel_axes_B";
     const json& rows = s->Get(key);
-    if (!rows.is_array() || rows.empty() || rows.size() > static_cast<std::size_t>(kMaxWheels))
-      throw s->Error(key, fmt::format("an array of 1 to {} directions [x, y, z]", kMaxWheels),
+    const std::size_t max_wheels = spec[key].size;
+    if (!rows.is_array() || rows.empty() || rows.size() > max_wheels)
+      throw s->Error(key, fmt::format("an array of 1 to {} directions [x, y, z]", max_wheels),
                      DescribeJsonValue(rows));
     WheelAxes axes(3, static_cast<Eigen::Index>(rows.size()));
     for (std::size_t j = 0; j < rows.size(); ++j) {
@@ -764,12 +703,15 @@ SimulationOptions ParseSimulation(const std::optional<Section>& s, const Wheels&
     }
   }
   if (kind == "pyramid4") {
-    *assembly = WheelAssembly::Pyramid4(
-        wheels, s->Degrees("pyramid_elevation_deg", Range::Open(0, 90), 35.26438968275465));
+    *assembly = WheelAssembly::Pyramid4(wheels, s->Degrees(spec["pyramid_elevation_deg"]));
   } else if (s->Has("pyramid_elevation_deg")) {
     throw s->Detail("pyramid_elevation_deg", "applies only with \"wheels\": \"pyramid4\"");
   }
-  assembly->quantization = s->Number("quantization_Nm", Range::Closed(0, wheels.max_torque), 0.0);
+  // The table's range [0, inf) with the upper bound the loader adds: at most max_torque_Nm.
+  const KeySpec& quantum = spec["quantization_Nm"];
+  assembly->quantization =
+      s->Number(quantum.name, Range::Closed(quantum.range.lo, wheels.max_torque),
+                quantum.default_value.get<double>());
   return o;
 }
 
@@ -780,21 +722,23 @@ Targets ParseTargets(const std::optional<Section>& s, const Camera& cam) {
   Targets t;
   if (!s) return t;
   t.given = true;
-  s->AllowOnly({"max_displacement_m", "max_image_velocity_error_m_s", "blur", "required_margin"});
-  t.max_displacement = s->Number("max_displacement_m", Range::Above(0), t.max_displacement);
-  t.required_margin = s->Number("required_margin", Range::Closed(0, 10), 0.0);
+  const SectionSpec& spec = TargetsKeys();
+  s->AllowOnly(spec);
+  t.max_displacement = s->Number(spec["max_displacement_m"]);
+  t.required_margin = s->Number(spec["required_margin"]);
   s->AtMostOne("max_image_velocity_error_m_s", "blur");
-  if (s->Has("max_image_velocity_error_m_s"))
-    t.max_image_velocity_error = s->Number("max_image_velocity_error_m_s", Range::Above(0));
+  t.max_image_velocity_error = s->Number(spec["max_image_velocity_error_m_s"]);
   if (const auto b = s->OptionalChild("blur")) {
-    b->AllowOnly({"max_smear_px", "pixel_pitch_m", "tdi_stages", "line_period_s"});
-    const double smear = b->Number("max_smear_px", Range::Above(0));
-    const double pitch = b->Number("pixel_pitch_m", Range::Above(0));
-    const double stages = b->Number("tdi_stages", Range::Closed(1, 1024), 1.0);
+    const SectionSpec& blur = BlurKeys();
+    b->AllowOnly(blur);
+    const double smear = b->Number(blur["max_smear_px"]);
+    const double pitch = b->Number(blur["pixel_pitch_m"]);
+    const double stages = b->Number(blur["tdi_stages"]);
     if (stages != std::floor(stages))
       throw b->Error("tdi_stages", "a whole number of stages", Num(stages));
     const double v_line = pitch / cam.image_velocity;  // [s] one pixel at the required V
-    const double line = b->Number("line_period_s", Range::Above(0), v_line);
+    const KeySpec& line_period = blur["line_period_s"];
+    const double line = b->Number(line_period.name, line_period.range, v_line);
     if (std::abs(line / v_line - 1.0) > 0.01)
       throw b->Error("line_period_s",
                      fmt::format("pixel_pitch_m / image_velocity_m_s = {:.6g} s (within 1%: the "
@@ -810,31 +754,28 @@ Targets ParseTargets(const std::optional<Section>& s, const Camera& cam) {
 TuningOptions ParseTuning(const std::optional<Section>& s) {
   TuningOptions o;
   if (!s) return o;
-  s->AllowOnly({"safety_factor", "bandwidth_fraction", "zeta_min", "zeta_max", "k_a_min_Nm",
-                "k_a_max_Nm", "k_omega_min_Nms", "k_omega_max_Nms", "agreement_tol",
-                "sensitivity_interval_s", "solver"});
-  o.safety_factor = s->Number("safety_factor", TuningOptions::kSafetyFactorRange, o.safety_factor);
-  o.bandwidth_fraction =
-      s->Number("bandwidth_fraction", TuningOptions::kBandwidthFractionRange, o.bandwidth_fraction);
-  o.zeta_min = s->Number("zeta_min", TuningOptions::kZetaRange, o.zeta_min);
-  o.zeta_max = s->Number("zeta_max", TuningOptions::kZetaRange, o.zeta_max);
+  const SectionSpec& spec = TuningKeys();
+  s->AllowOnly(spec);
+  o.safety_factor = s->Number(spec["safety_factor"]);
+  o.bandwidth_fraction = s->Number(spec["bandwidth_fraction"]);
+  o.zeta_min = s->Number(spec["zeta_min"]);
+  o.zeta_max = s->Number(spec["zeta_max"]);
   if (o.zeta_max < o.zeta_min)
     throw s->Error("zeta_max", fmt::format("a value >= zeta_min = {}", o.zeta_min),
                    Num(o.zeta_max));
-  o.k_a_min = s->Number("k_a_min_Nm", TuningOptions::kGainBoundRange, o.k_a_min);
-  o.k_a_max = s->Number("k_a_max_Nm", TuningOptions::kGainBoundRange, o.k_a_max);
+  o.k_a_min = s->Number(spec["k_a_min_Nm"]);
+  o.k_a_max = s->Number(spec["k_a_max_Nm"]);
   if (o.k_a_max <= o.k_a_min)
     throw s->Error("k_a_max_Nm", fmt::format("a value > k_a_min_Nm = {}", o.k_a_min),
                    Num(o.k_a_max));
-  o.k_omega_min = s->Number("k_omega_min_Nms", TuningOptions::kGainBoundRange, o.k_omega_min);
-  o.k_omega_max = s->Number("k_omega_max_Nms", TuningOptions::kGainBoundRange, o.k_omega_max);
+  o.k_omega_min = s->Number(spec["k_omega_min_Nms"]);
+  o.k_omega_max = s->Number(spec["k_omega_max_Nms"]);
   if (o.k_omega_max <= o.k_omega_min)
     throw s->Error("k_omega_max_Nms", fmt::format("a value > k_omega_min_Nms = {}", o.k_omega_min),
                    Num(o.k_omega_max));
-  o.agreement_tol = s->Number("agreement_tol", TuningOptions::kAgreementTolRange, o.agreement_tol);
-  o.sensitivity_interval = s->Number(
-      "sensitivity_interval_s", TuningOptions::kSensitivityIntervalRange, o.sensitivity_interval);
-  o.solver = s->Choice("solver", {"both", "nlopt", "ipopt"}, std::string("both"));
+  o.agreement_tol = s->Number(spec["agreement_tol"]);
+  o.sensitivity_interval = s->Number(spec["sensitivity_interval_s"]);
+  o.solver = s->Choice(spec["solver"]);
   return o;
 }
 
@@ -844,17 +785,15 @@ TuningOptions ParseTuning(const std::optional<Section>& s) {
 PropagationOptions ParsePropagation(const std::optional<Section>& s, int n_wheels) {
   PropagationOptions o;
   if (!s) return o;
-  s->AllowOnly({"frame", "q_FB_wxyz", "euler_deg", "euler_sequence", "rate_rad_s",
-                "wheel_momenta_Nms", "start_s", "duration_s", "step_s", "output_interval_s"});
-  o.frame = s->Choice("frame", {"lvlh", "inertial"}, std::string("lvlh")) == "lvlh"
-                ? AttitudeFrame::kLvlh
-                : AttitudeFrame::kInertial;
+  const SectionSpec& spec = PropagationKeys();
+  s->AllowOnly(spec);
+  o.frame = s->Choice(spec["frame"]) == "lvlh" ? AttitudeFrame::kLvlh : AttitudeFrame::kInertial;
   s->AtMostOne("q_FB_wxyz", "euler_deg");
   if (s->Has("euler_sequence") && !s->Has("euler_deg"))
     throw s->Detail("euler_sequence", "applies only with \"euler_deg\"");
   if (s->Has("q_FB_wxyz")) {
-    const auto q = ReadNumbers(s->Get("q_FB_wxyz"), s->file(), s->PathOf("q_FB_wxyz"), 4,
-                               "a unit quaternion [w, x, y, z]");
+    const auto q = ReadNumbers(s->Get("q_FB_wxyz"), s->file(), s->PathOf("q_FB_wxyz"),
+                               spec["q_FB_wxyz"].size, "a unit quaternion [w, x, y, z]");
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     if (std::abs(norm - 1.0) > 1e-6)
       throw s->Error("q_FB_wxyz", "a unit quaternion [w, x, y, z] (norm within 1e-6 of 1)",
@@ -862,19 +801,18 @@ PropagationOptions ParsePropagation(const std::optional<Section>& s, int n_wheel
     // JSON's w,x,y,z order meets Eigen's constructor (w, x, y, z) here.
     o.q_FB = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
   } else if (s->Has("euler_deg")) {
-    const auto a = ReadNumbers(s->Get("euler_deg"), s->file(), s->PathOf("euler_deg"), 3,
-                               "angles [about x, about y, about z] in degrees");
+    const auto a =
+        ReadNumbers(s->Get("euler_deg"), s->file(), s->PathOf("euler_deg"), spec["euler_deg"].size,
+                    "angles [about x, about y, about z] in degrees");
     const EulerSequence seq =
-        s->Choice("euler_sequence", {"321", "231"}, std::string("321")) == "321"
-            ? EulerSequence::k321
-            : EulerSequence::k231;
+        s->Choice(spec["euler_sequence"]) == "321" ? EulerSequence::k321 : EulerSequence::k231;
     const Eigen::Matrix3d R_BF =
         RotationFromEuler(seq, kRadPerDeg * Eigen::Vector3d(a[0], a[1], a[2]));
     o.q_FB = Eigen::Quaterniond(Eigen::Matrix3d(R_BF.transpose())).normalized();
   }
   if (s->Has("rate_rad_s")) {
-    const auto w = ReadNumbers(s->Get("rate_rad_s"), s->file(), s->PathOf("rate_rad_s"), 3,
-                               "a rate w_FB_B [x, y, z]");
+    const auto w = ReadNumbers(s->Get("rate_rad_s"), s->file(), s->PathOf("rate_rad_s"),
+                               spec["rate_rad_s"].size, "a rate w_FB_B [x, y, z]");
     o.w_FB_B = Eigen::Vector3d(w[0], w[1], w[2]);
   }
   if (s->Has("wheel_momenta_Nms")) {
@@ -884,12 +822,10 @@ PropagationOptions ParsePropagation(const std::optional<Section>& s, int n_wheel
                     fmt::format("one momentum per wheel ({} wheels)", n_wheels));
     o.wheel_momenta = Eigen::Map<const Eigen::VectorXd>(h.data(), n_wheels);
   }
-  o.start = s->Number("start_s", PropagationOptions::kStartRange, o.start);
-  o.duration =
-      s->OptionalNumber("duration_s", PropagationOptions::kDurationRange).value_or(o.duration);
-  o.step = s->Number("step_s", PropagationOptions::kStepRange, o.step);
-  o.output_interval =
-      s->Number("output_interval_s", PropagationOptions::kOutputIntervalRange, o.output_interval);
+  o.start = s->Number(spec["start_s"]);
+  o.duration = s->OptionalNumber(spec["duration_s"]).value_or(o.duration);
+  o.step = s->Number(spec["step_s"]);
+  o.output_interval = s->Number(spec["output_interval_s"]);
   return o;
 }
 
@@ -916,13 +852,14 @@ void CheckPropagationWork(const Scenario& sc, const std::optional<Section>& s,
 Scenario ParseScenario(const json& doc, const std::string& file,
                        const std::filesystem::path& base_dir, ScenarioUse use) {
   const Section top(doc, "", file);
-  top.AllowOnly({"name", "description", "epoch_utc", "earth", "orbit", "satellite", "route",
-                 "imaging", "limits", "disturbances", "targets", "control", "tuning", "simulation",
-                 "propagation"});
+  const SectionSpec& spec = ScenarioTopKeys();
+  top.AllowOnly(spec);
+  // "$schema" is for editors (docs/schema.md): a string, otherwise not read.
+  if (top.Has("$schema")) top.String(spec["$schema"]);
   Scenario sc;
   sc.source = file;
   sc.name = top.String("name", std::filesystem::path(file).stem().string());
-  sc.description = top.String("description", "");
+  sc.description = top.String(spec["description"]);
   const bool dated = top.Has("epoch_utc");
   EarthOrientationParameters eop;
   sc.mission.earth = ParseEarth(top.OptionalChild("earth"), dated, &eop);

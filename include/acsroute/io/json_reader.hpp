@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "acsroute/io/input_error.hpp"
+#include "acsroute/io/key_spec.hpp"
 #include "acsroute/math/range.hpp"
 
 namespace acsroute {
@@ -143,6 +144,30 @@ class Section {
   Section Child(std::string_view key) const;
   /// The object `key`, or nothing if absent.
   std::optional<Section> OptionalChild(std::string_view key) const;
+
+  /// The same accessors, taking the key's name, range, default and choices from its
+  /// declaration (key_spec.hpp), so that the loader and the JSON Schema read one table. The
+  /// messages are those of the accessors above.
+  /// Rejects any key `spec` does not declare, in the declaration order (AllowOnly).
+  void AllowOnly(const SectionSpec& spec) const;
+  /// AllowOnlyFor the keys of the variant `value` of `spec`.
+  void AllowOnlyFor(const SectionSpec& spec, std::string_view value,
+                    std::string_view context) const;
+  /// The number `k` in k.range; if absent, k.default_value when it is a number, else the
+  /// "required" error.
+  double Number(const KeySpec& k) const;
+  /// The number `k` in k.range, or nothing if absent.
+  std::optional<double> OptionalNumber(const KeySpec& k) const;
+  /// An angle `k` in degrees (k.range and k.default_value in degrees), returned in radians.
+  double Degrees(const KeySpec& k) const;
+  /// The boolean `k`, k.default_value (a boolean) if absent.
+  bool Bool(const KeySpec& k) const;
+  /// The string `k`; if absent, k.default_value when it is a string, else the "required" error.
+  std::string String(const KeySpec& k) const;
+  /// One of k.choices; if absent, `fallback`, else k.default_value when it is a string, else
+  /// the "required" error.
+  std::string Choice(const KeySpec& k,
+                     const std::optional<std::string>& fallback = std::nullopt) const;
 
   /// Exactly one of two alternative keys; returns the one present.
   std::string ExactlyOne(const std::string& a, const std::string& b) const;
