@@ -194,7 +194,7 @@ const SectionSpec& OmmKeys() {
     epoch.required = true;
     epoch.pattern =
         "^(19[6-9][0-9]|20[0-9][0-9])-[0-9]{2}-[0-9]{2}[Tt ][0-9]{2}:[0-9]{2}:[0-9]{2}"
-        "(\\.[0-9]+)?[Zz]?$";
+        "(\\.[0-9]+)?Z?$";
     s.keys = {
         Str("OBJECT_NAME", "", "the object's name"),
         info("OBJECT_ID"),

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/io/scenario_keys.hpp"
+#include "test_util.hpp"
 
 namespace acsroute {
 namespace {
@@ -85,19 +87,61 @@ TEST(ScenarioSchema, EveryDeclaredKeyIsInTheSchemaWithADescription) {
   EXPECT_EQ(keys, 157u);
 }
 
+// The key tables against the format's documentation, an independent list: every key in the
+// first column of a table of docs/scenario-format.md is declared, and every declared key is
+// documented (in scenario-format.md or, for "propagation", propagation.md), but the OMM's
+// informative keys, which the CCSDS standard documents.
+TEST(ScenarioSchema, TablesAndFormatDocumentationNameTheSameKeys) {
+  const std::filesystem::path docs = std::filesystem::path(ACSROUTE_SOURCE_DIR) / "docs";
+  std::ifstream format_file(docs / "scenario-format.md");
+  std::set<std::string> declared;
+  for (const SectionSpec* spec : ScenarioSections())
+    for (const KeySpec& k : spec->keys) declared.insert(k.name);
+  const std::regex ticked("`([^`]+)`");
+  std::string text, line;
+  std::size_t documented_keys = 0;
+  while (std::getline(format_file, line)) {
+    text += line + "\n";
+    if (line.rfind("| `", 0) != 0) continue;
+    const std::string first = line.substr(1, line.find('|', 1) - 1);
+    for (std::sregex_iterator m(first.begin(), first.end(), ticked), end; m != end; ++m) {
+      EXPECT_TRUE(declared.count((*m)[1])) << "documented but not declared: " << (*m)[1];
+      ++documented_keys;
+    }
+  }
+  EXPECT_GT(documented_keys, 100u);
+  text += test_util::ReadText(docs / "propagation.md");
+  for (const SectionSpec* spec : ScenarioSections()) {
+    for (const KeySpec& k : spec->keys) {
+      if (k.type == KeyType::kAnything) continue;  // OMM keys acsroute does not read
+      if (spec == &OmmKeys() && k.name.find("MEAN_MOTION_D") == 0) continue;
+      if (spec == &OmmKeys() && (k.name == "OBJECT_NAME" || k.name == "NORAD_CAT_ID")) continue;
+      const bool found = text.find("`" + k.name + "`") != std::string::npos ||
+                         text.find("`\"" + k.name + "\"") != std::string::npos;
+      EXPECT_TRUE(found) << "declared but not documented: " << spec->path << "." << k.name;
+    }
+  }
+}
+
 TEST(ScenarioSchema, TablesAreConsistent) {
   for (const SectionSpec* spec : ScenarioSections()) {
     std::set<std::string> names;
     for (const KeySpec& k : spec->keys) {
       EXPECT_TRUE(names.insert(k.name).second) << spec->path << ": '" << k.name << "' twice";
-      if (k.type == KeyType::kObject) EXPECT_NE(k.section, nullptr) << k.name;
-      if (k.type == KeyType::kChoice) EXPECT_FALSE(k.choices.empty()) << k.name;
+      if (k.type == KeyType::kObject) {
+        EXPECT_NE(k.section, nullptr) << k.name;
+      }
+      if (k.type == KeyType::kChoice) {
+        EXPECT_FALSE(k.choices.empty()) << k.name;
+      }
       // A default must itself be valid.
-      if (k.default_value.is_number() && k.type == KeyType::kNumber)
+      if (k.default_value.is_number() && k.type == KeyType::kNumber) {
         EXPECT_TRUE(k.range.Contains(k.default_value.get<double>())) << spec->path << "." << k.name;
-      if (k.default_value.is_string() && k.type == KeyType::kChoice)
+      }
+      if (k.default_value.is_string() && k.type == KeyType::kChoice) {
         EXPECT_NE(std::find(k.choices.begin(), k.choices.end(), k.default_value), k.choices.end())
             << k.name;
+      }
     }
     if (!spec->discriminator.empty()) {
       // The discriminator's choices are the variants, in the same order.
@@ -107,11 +151,15 @@ TEST(ScenarioSchema, TablesAreConsistent) {
         for (const std::string& k : v.required)
           EXPECT_NE(std::find(v.keys.begin(), v.keys.end(), k), v.keys.end()) << v.value << k;
       }
-      if (!spec->default_variant.empty()) EXPECT_NO_THROW(spec->VariantFor(spec->default_variant));
+      if (!spec->default_variant.empty()) {
+        EXPECT_NO_THROW(spec->VariantFor(spec->default_variant));
+      }
     }
     for (const KeyRule& r : spec->rules) {
       EXPECT_TRUE(names.count(r.a) && names.count(r.b)) << spec->path << ": " << r.a << r.b;
-      if (!r.variant.empty()) EXPECT_NO_THROW(spec->VariantFor(r.variant));
+      if (!r.variant.empty()) {
+        EXPECT_NO_THROW(spec->VariantFor(r.variant));
+      }
     }
   }
   EXPECT_THROW(CameraKeys()["focal_lenght_m"], std::logic_error);
@@ -136,7 +184,8 @@ TEST(ScenarioSchema, FocalLengthIsRequiredAndAboveZero) {
 // docs/scenario-format.md line 258:
 // | `max_off_nadir_deg` | ... | deg | 45 | (0, 90) |  -- degrees at the user boundary, not radians.
 TEST(ScenarioSchema, MaxOffNadirIsAnOpenIntervalInDegrees) {
-  const ordered_json& k = SchemaOf(ScenarioSchema(), "limits")["properties"]["max_off_nadir_deg"];
+  const ordered_json schema = ScenarioSchema();
+  const ordered_json& k = SchemaOf(schema, "limits")["properties"]["max_off_nadir_deg"];
   EXPECT_EQ(k["exclusiveMinimum"], 0);
   EXPECT_EQ(k["exclusiveMaximum"], 90);
   EXPECT_EQ(k["default"], 45);
@@ -185,7 +234,9 @@ TEST(ScenarioSchema, VariantsBecomeIfConstThenWithTheOtherKeysRefused) {
       std::string::npos);
   // The discriminator is required for a variant unless it is the section's default one.
   for (const ordered_json& part : orbit["allOf"])
-    if (part.contains("if")) EXPECT_EQ(part["if"]["required"], json({"type"}));
+    if (part.contains("if")) {
+      EXPECT_EQ(part["if"]["required"], json({"type"}));
+    }
   const ordered_json earth = SchemaOf(ScenarioSchema(), "earth");
   for (const ordered_json& part : earth["allOf"]) {
     if (!part.contains("if")) continue;

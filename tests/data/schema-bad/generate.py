@@ -55,6 +55,8 @@ both = {
  "dated_frame_in_undated_scenario": ("u", {"orbit": {"frame": "gcrs"}}, "orbit.frame: applies only to a dated scenario"),
  "start_utc_in_undated_scenario": ("u", {"imaging": {"start_s": None, "start_utc": "2027-03-21T00:10:00Z"}}, "imaging.start_utc: applies only to a dated scenario"),
  "tle_in_undated_scenario": ("u", {"orbit": {"type": "tle", "radius_m": None, "inclination_deg": None, "raan_deg": None, "arg_latitude_deg": None, "line1": dated['orbit']['line1'], "line2": dated['orbit']['line2']}}, "orbit.type: a TLE needs a dated scenario"),
+ "ltan_in_undated_scenario": ("u", {"orbit": {"type": "kepler_j2", "radius_m": None, "altitude_m": 600000, "raan_deg": None, "arg_latitude_deg": None, "ltan_h": 10}}, "orbit.ltan_h: the local time of the node needs a dated scenario"),
+ "route_start_in_undated_scenario": ("u", {"route": {"start": "auto"}}, "route.start: applies only to a dated scenario"),
  "eop_in_undated_scenario": ("u", {"earth": {"ut1_minus_utc_s": 0.1}}, "earth.ut1_minus_utc_s: applies only to a dated scenario"),
  "rotation_in_dated_scenario": ("d", {"earth": {"greenwich_angle_deg": 10}}, "earth.greenwich_angle_deg: the Earth's rotation of a dated scenario comes from \"epoch_utc\""),
  "bad_epoch_format": ("d", {"epoch_utc": "2027-03-21 00:00"}, "epoch_utc: "),
