@@ -17,11 +17,12 @@ case "$h" in
     printf '%s\n' '"-"' '"--"' '"="' '"1/2"' '"nan"' '"inf"' '"-1"' '"1e999"'
     exit 0
     ;;
-  scenario | sweep) sources=(src/io/scenario.cpp src/io/json_reader.cpp src/io/geojson.cpp
-                             src/batch/gain_table.cpp src/batch/sweep.cpp) ;;
+  # The scenario's keys and choices are declared in scenario_keys.cpp (the loader's tables).
+  scenario | sweep) sources=(src/io/scenario.cpp src/io/scenario_keys.cpp src/io/json_reader.cpp
+                             src/io/geojson.cpp src/batch/gain_table.cpp src/batch/sweep.cpp) ;;
   geojson) sources=(src/io/geojson.cpp src/io/json_reader.cpp) ;;
-  route_set) sources=(src/batch/route_set.cpp src/io/scenario.cpp src/io/geojson.cpp
-                      src/io/json_reader.cpp) ;;
+  route_set) sources=(src/batch/route_set.cpp src/io/scenario.cpp src/io/scenario_keys.cpp
+                      src/io/geojson.cpp src/io/json_reader.cpp) ;;
   *) echo "fuzz/dict.sh: unknown harness $h" >&2; exit 2 ;;
 esac
 # As JSON strings: "\"route\"" is the 7 bytes "route" with its quotes.
