@@ -27,13 +27,23 @@ namespace {
 
 // Smallest margin of the hard checks and its check's name. "span" (the reference covers the
 // requested span) is pass/fail, its margin 0 whenever it passes, so it would always bind.
+// The smallest margin of the hard checks, overall and split into the wheel checks (what the ACS
+// must deliver) and the geometry checks (what the orbit and route allow).
 void FillMargins(BatchRow& row, const std::vector<Check>& checks) {
+  const auto keep = [](std::optional<double>* margin, std::string* binding, const Check& c) {
+    if (!*margin || *c.margin < **margin) {
+      *margin = *c.margin;
+      *binding = c.name;
+    }
+  };
   for (const Check& c : checks) {
     if (!c.hard || !c.margin || !std::isfinite(*c.margin) || c.name == "span") continue;
-    if (!row.min_hard_margin || *c.margin < *row.min_hard_margin) {
-      row.min_hard_margin = *c.margin;
-      row.binding_check = c.name;
-    }
+    keep(&row.min_hard_margin, &row.binding_check, c);
+    const bool wheel = c.name.rfind("torque_", 0) == 0 || c.name.rfind("momentum_", 0) == 0;
+    if (wheel)
+      keep(&row.min_acs_margin, &row.acs_binding_check, c);
+    else
+      keep(&row.min_geometry_margin, &row.geometry_binding_check, c);
   }
 }
 

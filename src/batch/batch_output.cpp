@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
 #include "acsroute/batch/batch.hpp"
@@ -30,6 +31,8 @@ namespace {
 // BatchRowJson writes and BatchRowFromJson reads.
 constexpr std::pair<const char*, std::optional<double> BatchRow::*> kNumbers[] = {
     {"min_hard_margin", &BatchRow::min_hard_margin},
+    {"min_acs_margin", &BatchRow::min_acs_margin},
+    {"min_geometry_margin", &BatchRow::min_geometry_margin},
     {"k_a_Nm", &BatchRow::k_a},
     {"k_omega_Nms", &BatchRow::k_omega},
     {"predicted_max_displacement_m", &BatchRow::predicted_max_displacement},
@@ -43,7 +46,15 @@ constexpr std::pair<const char*, std::optional<double> BatchRow::*> kNumbers[] =
 constexpr std::pair<const char*, std::string BatchRow::*> kTexts[] = {
     {"error", &BatchRow::error},
     {"binding_check", &BatchRow::binding_check},
+    {"acs_binding_check", &BatchRow::acs_binding_check},
+    {"geometry_binding_check", &BatchRow::geometry_binding_check},
     {"gains_source", &BatchRow::gains_source}};
+// Keys added after results.jsonl files were first written (issue 16): read as null when absent,
+// so that --resume and merge take an older file.
+bool AddedLater(std::string_view key) {
+  return key == "min_acs_margin" || key == "min_geometry_margin" || key == "acs_binding_check" ||
+         key == "geometry_binding_check";
+}
 
 }  // namespace
 
@@ -70,6 +81,7 @@ BatchRow BatchRowFromJson(const json& j, const std::string& file) {
     return j.at(key);
   };
   const auto text = [&](const char* key) -> std::string {
+    if (AddedLater(key) && !j.contains(key)) return "";
     const json& v = need(key);
     if (v.is_null()) return "";
     if (!v.is_string()) throw InputError(file, key, "a string or null", DescribeJsonValue(v));
@@ -98,6 +110,7 @@ BatchRow BatchRowFromJson(const json& j, const std::string& file) {
     row.reasons.push_back(reasons[i].get<std::string>());
   }
   for (const auto& [key, member] : kNumbers) {
+    if (AddedLater(key) && !j.contains(key)) continue;
     const json& v = need(key);
     if (!v.is_null() && !v.is_number())
       throw InputError(file, key, "a number or null", DescribeJsonValue(v));
@@ -385,15 +398,18 @@ std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
       CsvRow({"id", "index", "verdict", "min_hard_margin", "binding_check", "gains_source",
               "k_a_Nm", "k_omega_Nms", "predicted_max_displacement_m", "max_displacement_m",
               "max_image_velocity_error_along_m_s", "max_image_velocity_error_cross_m_s",
-              "saturated_fraction", "reasons", "error"});
+              "saturated_fraction", "reasons", "error", "min_acs_margin", "acs_binding_check",
+              "min_geometry_margin", "geometry_binding_check"});
   for (const BatchRow& r : rows) {
     std::string reasons;
     for (std::size_t i = 0; i < r.reasons.size(); ++i) reasons += (i ? "; " : "") + r.reasons[i];
-    out += CsvRow({r.id, CsvInteger(static_cast<std::int64_t>(r.index)), r.verdict,
-                   CsvNumber(r.min_hard_margin), r.binding_check, r.gains_source, CsvNumber(r.k_a),
-                   CsvNumber(r.k_omega), CsvNumber(r.predicted_max_displacement),
-                   CsvNumber(r.max_displacement), CsvNumber(r.max_dV_along),
-                   CsvNumber(r.max_dV_cross), CsvNumber(r.saturated_fraction), reasons, r.error});
+    out +=
+        CsvRow({r.id, CsvInteger(static_cast<std::int64_t>(r.index)), r.verdict,
+                CsvNumber(r.min_hard_margin), r.binding_check, r.gains_source, CsvNumber(r.k_a),
+                CsvNumber(r.k_omega), CsvNumber(r.predicted_max_displacement),
+                CsvNumber(r.max_displacement), CsvNumber(r.max_dV_along), CsvNumber(r.max_dV_cross),
+                CsvNumber(r.saturated_fraction), reasons, r.error, CsvNumber(r.min_acs_margin),
+                r.acs_binding_check, CsvNumber(r.min_geometry_margin), r.geometry_binding_check});
   }
   return out;
 }

@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "acsroute/io/provenance.hpp"
 
 namespace acsroute {
@@ -26,6 +30,7 @@ ReportStatus RowStatus(const BatchRow& r) {
 ReportDocument BuildBatchReport(const BatchOutcome& o, const BatchReportInfo& info) {
   ReportDocument doc;
   doc.title = "Batch feasibility report";
+  doc.wide = true;  // ten columns with sentences in the last: a 1400 px page
   doc.subtitle =
       info.base.empty() ? info.routes : fmt::format("{} over {}", info.routes, info.base);
   doc.provenance = ProvenanceLine({{"route set", info.routes, info.routes_sha256},
@@ -82,29 +87,56 @@ ReportDocument BuildBatchReport(const BatchOutcome& o, const BatchReportInfo& in
 
   ReportSection cands{"candidates", "Candidates", {}};
   ReportTable t;
-  t.caption = "One row per candidate, sorted by verdict, then margin (largest first), then id.";
+  t.caption =
+      "One row per candidate, tightest first: sorted by the smallest margin of the wheel "
+      "checks (torque, momentum), then by id; candidates without wheel checks (geometry "
+      "failures, errors) last." +
+      std::string(info.reports ? " Each id links to the candidate's own report." : "");
   t.header = {"id",
               "verdict",
-              "min margin",
-              "binding check",
-              "gains",
-              "k_a",
-              "k_omega",
-              "displacement predicted",
-              "displacement simulated",
-              "dV along simulated",
-              "dV cross simulated",
+              "ACS margin",
+              "ACS binding",
+              "geometry margin",
+              "geometry binding",
+              "gains k_a / k_omega",
+              "displacement predicted / simulated",
+              "dV along / cross simulated",
               "reasons / error"};
-  for (const BatchRow& r : o.rows) {
+  std::vector<const BatchRow*> order;
+  for (const BatchRow& r : o.rows) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(), [](const BatchRow* a, const BatchRow* b) {
+    if (a->min_acs_margin.has_value() != b->min_acs_margin.has_value())
+      return a->min_acs_margin.has_value();
+    if (a->min_acs_margin && *a->min_acs_margin != *b->min_acs_margin)
+      return *a->min_acs_margin < *b->min_acs_margin;
+    if ((a->verdict == "error") != (b->verdict == "error")) return b->verdict == "error";
+    if (a->id != b->id) return a->id < b->id;
+    return a->index < b->index;
+  });
+  const auto pair = [](const std::string& x, const std::string& y) {
+    return x == "-" && y == "-" ? std::string("-") : x + " / " + y;
+  };
+  for (const BatchRow* rp : order) {
+    const BatchRow& r = *rp;
     std::string why = r.error;
     for (const std::string& s : r.reasons) why += (why.empty() ? "" : "; ") + s;
-    t.rows.push_back({r.id, r.verdict, FormatMargin(r.min_hard_margin),
-                      r.binding_check.empty() ? "-" : r.binding_check,
-                      r.gains_source.empty() ? "-" : r.gains_source, Num(r.k_a, "N m"),
-                      Num(r.k_omega, "N m s"), Num(r.predicted_max_displacement, "m"),
-                      Num(r.max_displacement, "m"), Num(r.max_dV_along, "m/s"),
-                      Num(r.max_dV_cross, "m/s"), why.empty() ? "-" : why});
+    const std::string gains =
+        r.gains_source.empty()
+            ? std::string("-")
+            : fmt::format("{} ({})", pair(Num(r.k_a, "N m"), Num(r.k_omega, "N m s")),
+                          r.gains_source);
+    t.rows.push_back({r.id, r.verdict, FormatMargin(r.min_acs_margin),
+                      r.acs_binding_check.empty() ? "-" : r.acs_binding_check,
+                      FormatMargin(r.min_geometry_margin),
+                      r.geometry_binding_check.empty() ? "-" : r.geometry_binding_check, gains,
+                      pair(Num(r.predicted_max_displacement, "m"), Num(r.max_displacement, "m")),
+                      pair(Num(r.max_dV_along, "m/s"), Num(r.max_dV_cross, "m/s")),
+                      why.empty() ? "-" : why});
     t.row_status.push_back(RowStatus(r));
+    // The candidate's report, where --reports wrote one (an error row has none).
+    t.row_links.push_back(info.reports && r.verdict != "error"
+                              ? "reports/" + ReportFileStem(r.id, r.index)
+                              : std::string());
   }
   cands.blocks.emplace_back(std::move(t));
   doc.sections.push_back(std::move(cands));

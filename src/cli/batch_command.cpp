@@ -73,7 +73,8 @@ int RunBatch(const BatchOptions& opt) {
       "geometry, {} errors\n",
       r.rows.size(), r.computed, r.resumed, r.feasible, r.infeasible, r.geometry, r.errors);
   return FinishBatchOutputs(
-      r, BatchReportInfo{opt.routes, opt.base, bo.shard, set.sha256, set.base_sha256}, bo.out_dir);
+      r, BatchReportInfo{opt.routes, opt.base, bo.shard, set.sha256, set.base_sha256, opt.reports},
+      bo.out_dir);
 }
 
 }  // namespace acsroute::cli

@@ -44,7 +44,8 @@ int RunMerge(const MergeOptions& opt) {
       b.geometry, b.errors);
   // As the unsharded batch would exit: the grep convention over the merged rows.
   return FinishBatchOutputs(
-      b, BatchReportInfo{opt.routes, opt.base, Shard{}, set.sha256, set.base_sha256}, mo.out_dir);
+      b, BatchReportInfo{opt.routes, opt.base, Shard{}, set.sha256, set.base_sha256, false},
+      mo.out_dir);
 }
 
 }  // namespace acsroute::cli

@@ -115,6 +115,9 @@ std::string FormatMargin(const std::optional<double>& margin) {
   const double pct = 100.0 * *margin;
   // Ten times the limit and more reads as a factor ("181×"): a percentage of 18 000 does not.
   if (*margin >= 9.0) return FormatNumber(1.0 + *margin, 3) + "×";
+  // Below 0.05 % one decimal would read "-0.0%", a violated limit that looks met: two
+  // significant digits instead ("-0.0052%").
+  if (pct != 0 && std::abs(pct) < 0.05) return fmt::format("{:+.2g}%", pct);
   if (std::abs(pct) < 1e4) return fmt::format("{:+.1f}%", pct);
   const std::string sci = fmt::format("{:.2e}", pct);  // "1.19e+05" -> "1.19e5"
   const std::size_t e = sci.find('e');

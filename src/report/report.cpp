@@ -67,6 +67,7 @@ constexpr const char* kCss = R"css(
 body { font-family: "DejaVu Sans", system-ui, -apple-system, "Segoe UI", Arial, sans-serif;
        color: #1f2328; background: #ffffff; max-width: 1000px; margin: 0 auto;
        padding: 16px 24px 40px; line-height: 1.45; font-size: 15px; }
+body.wide { max-width: 1400px; }
 h1 { font-size: 1.6em; margin: 0.3em 0 0.1em; }
 h2 { font-size: 1.25em; border-bottom: 1px solid var(--line); padding-bottom: 0.2em;
      margin-top: 1.8em; }
@@ -81,7 +82,8 @@ h2 { font-size: 1.25em; border-bottom: 1px solid var(--line); padding-bottom: 0.
 nav.toc ol { columns: 2; margin: 0.4em 0; }
 table { border-collapse: collapse; margin: 0.6em 0 1em; font-size: 0.9em; }
 caption { caption-side: top; text-align: left; color: var(--muted); padding-bottom: 0.3em; }
-th, td { border: 1px solid var(--line); padding: 3px 8px; text-align: left; vertical-align: top; }
+th, td { border: 1px solid var(--line); padding: 3px 8px; text-align: left; vertical-align: top;
+         overflow-wrap: break-word; }
 th { background: #f6f8fa; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 tr.ok td { background: #f0fff4; }
@@ -97,7 +99,7 @@ footer { margin-top: 3em; color: var(--muted); font-size: 0.85em; border-top: 1p
          padding-top: 0.5em; }
 @page { size: A4; margin: 14mm; }
 @media print {
-  body { max-width: none; padding: 0; font-size: 10pt; }
+  body, body.wide { max-width: none; padding: 0; font-size: 10pt; }
   nav.toc { display: none; }
   h2 { break-after: avoid; page-break-after: avoid; }
   figure, table, .verdict, .callout, dl.kv { break-inside: avoid; page-break-inside: avoid; }
@@ -159,7 +161,7 @@ void HtmlBlock(const ReportBlock& block, const std::string& plot_id, std::string
       for (std::size_t c = 0; c < t->rows[r].size(); ++c) {
         std::string cell = EscapeHtml(t->rows[r][c]);
         if (c == 0 && !link.empty())
-          cell = fmt::format("<a href=\"{}\">{}</a>", EscapeHtml(link), cell);
+          cell = fmt::format("<a href=\"{}.html\">{}</a>", EscapeHtml(link), cell);
         *o += c < numeric.size() && numeric[c] ? fmt::format("<td class=\"num\">{}</td>", cell)
                                                : fmt::format("<td>{}</td>", cell);
       }
@@ -197,8 +199,8 @@ std::string RenderHtml(const ReportDocument& doc) {
   o.reserve(1 << 16);
   o += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n";
   o += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n";
-  o += fmt::format("<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n", EscapeHtml(doc.title),
-                   kCss);
+  o += fmt::format("<title>{}</title>\n<style>{}</style>\n</head>\n<body{}>\n",
+                   EscapeHtml(doc.title), kCss, doc.wide ? " class=\"wide\"" : "");
   o += fmt::format("<header>\n<h1>{}</h1>\n", EscapeHtml(doc.title));
   if (!doc.subtitle.empty())
     o += fmt::format("<p class=\"subtitle\">{}</p>\n", EscapeHtml(doc.subtitle));
@@ -292,7 +294,7 @@ std::string RenderMarkdown(const ReportDocument& doc, const std::filesystem::pat
           o += "|";
           for (std::size_t c = 0; c < t->header.size(); ++c) {
             std::string cell = c < row.size() ? EscapeMarkdown(row[c]) : std::string();
-            if (c == 0 && !link.empty()) cell = fmt::format("[{}]({})", cell, link);
+            if (c == 0 && !link.empty()) cell = fmt::format("[{}]({}.md)", cell, link);
             o += fmt::format(" {} |", cell);
           }
           o += "\n";

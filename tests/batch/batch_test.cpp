@@ -284,7 +284,12 @@ TEST(BatchSummary, SortedByVerdictThenMarginDescendingThenId) {
   const std::vector<std::string> csv = Lines(BatchSummaryCsv(rows));
   ASSERT_EQ(csv.size(), 7u);
   EXPECT_EQ(csv[0].rfind("id,index,verdict,min_hard_margin,binding_check,", 0), 0u);
-  EXPECT_EQ(csv[1], "f-comfortable,4,feasible,0.5,,,,,,,,,,,\"a, \"\"quoted\"\" message\"");
+  // The four ACS/geometry columns come last (empty here), after the error.
+  EXPECT_EQ(csv[1], "f-comfortable,4,feasible,0.5,,,,,,,,,,,\"a, \"\"quoted\"\" message\",,,,");
+  EXPECT_NE(csv[0].find(",error,min_acs_margin,acs_binding_check,min_geometry_margin,"
+                        "geometry_binding_check"),
+            std::string::npos)
+      << csv[0];
 }
 
 TEST(BatchRow, JsonRoundTripsAndTimingsAreStripped) {
@@ -342,26 +347,37 @@ TEST(Progress, FormatShowsDoneTotalRateAndEta) {
             "batch [========================] 20/20  0.2/s  in 2m10s");
 }
 
-TEST(BatchReport, OneRowPerCandidateInSummaryOrderColouredByVerdictAndMargin) {
+TEST(BatchReport, OneRowPerCandidateTightestAcsMarginFirstColouredByVerdictAndMargin) {
   const RouteSet set = ParseRouteSet(kShortSet, "r.jsonl", Base());
   TempDir d("batch_report");
   BatchOptions o;
   o.out_dir = d.path;
   const BatchOutcome r = RunBatch(set, kSrc, CheckOnlyEvaluator(), o);
-  const ReportDocument doc = BuildBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}, "", ""});
+  const ReportDocument doc =
+      BuildBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}, "", "", false});
   ASSERT_EQ(doc.sections.size(), 2u);
   const auto& table = std::get<ReportTable>(doc.sections[1].blocks.at(0));
   ASSERT_EQ(table.rows.size(), r.rows.size());
-  for (std::size_t i = 0; i < r.rows.size(); ++i) {
-    EXPECT_EQ(table.rows[i][0], r.rows[i].id);
+  // Every candidate once; rows with an ACS margin first, ascending (tightest first); the error
+  // row last and red.
+  std::vector<std::string> ids, expected;
+  std::vector<std::pair<double, std::string>> with_margin;
+  for (const BatchRow& row : r.rows) {
+    if (row.min_acs_margin) with_margin.push_back({*row.min_acs_margin, row.id});
+  }
+  std::sort(with_margin.begin(), with_margin.end());
+  for (const auto& [m, id] : with_margin) expected.push_back(id);
+  for (const BatchRow& row : r.rows)
+    if (!row.min_acs_margin) expected.push_back(row.id);
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    ids.push_back(table.rows[i][0]);
     EXPECT_EQ(table.rows[i].size(), table.header.size());
   }
-  // Feasible rows first (ok, or warn below a 5% margin), the error row last and red.
-  EXPECT_NE(table.row_status.front(), ReportStatus::kFail);
+  EXPECT_EQ(ids, expected);
   EXPECT_EQ(table.row_status.back(), ReportStatus::kFail);
   EXPECT_EQ(table.rows.back()[1], "error");
   EXPECT_EQ(doc.verdict_status, ReportStatus::kFail);
-  WriteBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}, "", ""}, d.path);
+  WriteBatchReport(r, {"r.jsonl", "paper-l1000.json", Shard{}, "", "", false}, d.path);
   const std::string html = ReadText(d.path / "batch-report.html");
   const std::string md = ReadText(d.path / "batch-report.md");
   for (const BatchRow& row : r.rows) {

@@ -71,7 +71,8 @@ struct ShardedRun {
     o.threads = 1;  // the lines in input order: the tests below edit them by position
     o.out_dir = d.path / "all";
     whole = RunBatch(set, kSrc, CheckOnlyEvaluator(), o);
-    WriteBatchReport(whole, BatchReportInfo{kRoutes, "base.json", Shard{}, "", ""}, o.out_dir);
+    WriteBatchReport(whole, BatchReportInfo{kRoutes, "base.json", Shard{}, "", "", false},
+                     o.out_dir);
     for (std::size_t i = 0; i < 3; ++i) {
       o.out_dir = d.path / ("shard-" + std::to_string(i));
       o.shard = Shard{i, 3};
@@ -110,7 +111,7 @@ TEST(MergeShards, ThreeShardsGiveTheUnshardedResultsSummaryAndReport) {
             (std::vector<std::string>{run.shards[0].string(), run.shards[1].string(),
                                       run.shards[2].string()}));
   // The report: the same but for the lines that say how the rows came about.
-  WriteBatchReport(m.batch, BatchReportInfo{kRoutes, "base.json", Shard{}, "", ""}, merged);
+  WriteBatchReport(m.batch, BatchReportInfo{kRoutes, "base.json", Shard{}, "", "", false}, merged);
   for (const char* name : {"batch-report.md", "batch-report.html"}) {
     const std::string report = ReadText(merged / name);
     // (Markdown escapes the '_' of the temporary directory's name.)
@@ -220,8 +221,8 @@ TEST(MergeShards, APartialMergeResumedByTheBatchGivesTheUnshardedRun) {
   EXPECT_EQ(notes[0].rfind("2 of 7 candidates of r.jsonl are missing", 0), 0u) << notes[0];
   EXPECT_EQ(m.batch.missing, 2u);
   const std::string md = RenderMarkdown(
-      BuildBatchReport(m.batch, BatchReportInfo{kRoutes, "base.json", Shard{}, "", ""}), run.d.path,
-      "");
+      BuildBatchReport(m.batch, BatchReportInfo{kRoutes, "base.json", Shard{}, "", "", false}),
+      run.d.path, "");
   EXPECT_NE(md.find("2 candidates of the set are missing (a partial merge)."), std::string::npos);
   EXPECT_NE(md.find("**missing (in no shard directory):** 2"), std::string::npos);
   // The batch resumes the merged directory and computes only the missing two.

@@ -33,6 +33,9 @@ TEST(ReportFormat, MarginsArePercentagesUpToTenfoldAndFactorsBeyond) {
   EXPECT_EQ(FormatMargin(0.123), "+12.3%");
   EXPECT_EQ(FormatMargin(-0.04), "-4.0%");
   EXPECT_EQ(FormatMargin(0.0), "+0.0%");
+  // A margin too small for one decimal keeps its sign and two digits: never "-0.0%".
+  EXPECT_EQ(FormatMargin(-5.2e-5), "-0.0052%");
+  EXPECT_EQ(FormatMargin(3e-9), "+3e-07%");
   EXPECT_EQ(FormatMargin(8.5), "+850.0%");
   EXPECT_EQ(FormatMargin(9.0), "10×");     // the value a tenth of the limit
   EXPECT_EQ(FormatMargin(180.0), "181×");  // the example

@@ -85,8 +85,15 @@ struct BatchRow {
   std::string verdict;               ///< "feasible", "infeasible", "geometry" or "error"
   std::string error;                 ///< the message of an error row
   std::vector<std::string> reasons;  ///< why not feasible
-  std::optional<double> min_hard_margin;             ///< [-] smallest margin of the hard checks
-  std::string binding_check;                         ///< the hard check with that margin
+  std::optional<double> min_hard_margin;  ///< [-] smallest margin of the hard checks
+  std::string binding_check;              ///< the hard check with that margin
+  /// [-] smallest margin of the wheel checks (torque_*, momentum_*): what the ACS must deliver
+  std::optional<double> min_acs_margin;
+  std::string acs_binding_check;  ///< the wheel check with that margin
+  /// [-] smallest margin of the geometry checks (visibility, off_nadir, sin_zeta, tangent_e2,
+  /// sun_elevation): what the orbit and the route allow whatever the ACS
+  std::optional<double> min_geometry_margin;
+  std::string geometry_binding_check;                ///< the geometry check with that margin
   std::string gains_source;                          ///< "scenario", "tuned" or "" (none)
   std::optional<double> k_a, k_omega;                ///< [N m], [N m s] gains of the confirmation
   std::optional<double> predicted_max_displacement;  ///< [m] analytic bound at the gains
@@ -105,7 +112,8 @@ struct BatchRow {
 };
 
 /// The results.jsonl object: id, index, status ("ok"/"error"), verdict, error (null or text),
-/// reasons, min_hard_margin, binding_check, gains_source, k_a_Nm, k_omega_Nms,
+/// reasons, min_hard_margin, binding_check, min_acs_margin, acs_binding_check,
+/// min_geometry_margin, geometry_binding_check, gains_source, k_a_Nm, k_omega_Nms,
 /// predicted_max_displacement_m, predicted_max_image_velocity_error_along_m_s,
 /// predicted_max_image_velocity_error_cross_m_s, max_displacement_m,
 /// max_image_velocity_error_along_m_s, max_image_velocity_error_cross_m_s, saturated_fraction

@@ -19,6 +19,8 @@ struct BatchReportInfo {
   Shard shard;
   std::string routes_sha256;  ///< SHA-256 of the route set read (RouteSet::sha256; "" unknown)
   std::string base_sha256;    ///< SHA-256 of the base scenario read ("" if none or unknown)
+  /// DIR/reports/ID.{html,md} were written (--reports): each row links to its own.
+  bool reports = false;
 };
 
 /// The report document: title, verdict sentence (counts), a summary key-value list, the table

@@ -50,8 +50,9 @@ struct ReportTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;  ///< each as long as header
   std::vector<ReportStatus> row_status;        ///< empty, or one per row (pass/fail colouring)
-  /// Empty, or one per row: a relative link the row's first cell points to in HTML and
-  /// Markdown ("" for none), e.g. the per-candidate report of a batch row.
+  /// Empty, or one per row: a relative link the row's first cell points to ("" for none),
+  /// without extension: the HTML rendering appends ".html" and the Markdown ".md", so that each
+  /// format links its own sibling (the per-candidate report of a batch row).
   std::vector<std::string> row_links;
 };
 
@@ -73,6 +74,8 @@ struct ReportDocument {
   ReportStatus verdict_status = ReportStatus::kNone;
   std::vector<ReportSection> sections;
   std::string footer;  ///< e.g. "acsroute 0.1.0, scenario file ..."
+  /// A page for wide tables: 1400 px instead of 1000 px in HTML (the batch report).
+  bool wide = false;
 };
 
 /// The whole document as one self-contained HTML5 page: inline CSS (screen and @media print),
