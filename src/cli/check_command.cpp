@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include "acsroute/analysis/feasibility.hpp"
+#include "acsroute/io/czml.hpp"
 #include "acsroute/io/feasibility_io.hpp"
 #include "acsroute/io/geojson_output.hpp"
 #include "acsroute/io/scenario.hpp"
@@ -20,10 +21,16 @@ void SetupCheck(CLI::App& app, CheckOptions& opt) {
   app.add_option("--geojson", opt.geojson,
                  "write the route, the reference's observation point and each check's worst "
                  "point as GeoJSON (RFC 7946) to this file");
+  app.add_option("--czml", opt.czml,
+                 "write CZML for Cesium to this file: the satellite's position [m] and reference "
+                 "body attitude (quaternion [x, y, z, w] of R_EB) in the Earth-fixed frame "
+                 "(FIXED), the route, the reference observation point and each check's worst "
+                 "point (docs/czml.md)");
 }
 
 int RunCheck(const CheckOptions& opt) {
   CheckOutputDirectory(opt.geojson, "--geojson");
+  CheckOutputDirectory(opt.czml, "--czml");
   const Scenario sc = LoadScenario(opt.scenario);
   const ReferenceGenerator gen = sc.reference_generator();
   FeasibilityOptions fo;
@@ -31,12 +38,24 @@ int RunCheck(const CheckOptions& opt) {
   fo.step = std::min(fo.step, opt.sample_interval_s);
   const FeasibilityResult r = CheckFeasibility(gen, sc.reference_options(), sc.mission.spacecraft,
                                                sc.mission.disturbances, fo);
-  if (!opt.geojson.empty()) {
+  if (!opt.geojson.empty() || !opt.czml.empty()) {
     // The screen keeps no trace; the reference at the scenario's own sampling gives it.
-    GeoJsonContent content;
-    content.reference = ReferenceGroundTrace(SynthesizeReference(gen, sc.reference_options()));
-    content.checks = &r.checks;
-    WriteGeoJsonTraces(opt.geojson, sc, content);
+    const ReferenceTrajectory traj = SynthesizeReference(gen, sc.reference_options());
+    if (!opt.geojson.empty()) {
+      GeoJsonContent content;
+      content.reference = ReferenceGroundTrace(traj);
+      content.checks = &r.checks;
+      WriteGeoJsonTraces(opt.geojson, sc, content);
+    }
+    if (!opt.czml.empty()) {
+      CzmlContent content;
+      content.satellite =
+          ReferenceSatelliteStates(traj, sc.mission.earth, sc.mission.spacecraft.camera);
+      content.attitude_source = CzmlAttitudeSource::kReference;
+      content.reference = ReferenceGroundTrace(traj);
+      content.checks = &r.checks;
+      WriteCzml(opt.czml, sc, content);
+    }
   }
   PrintJsonOrSummary(
       opt.json, [&] { return FeasibilityJson(sc, r); }, [&] { return BuildCheckSummary(sc, r); });

@@ -17,7 +17,8 @@ struct ReferenceOptions {
   std::string scenario;
   bool json = false;
   std::string csv;
-  std::string aem;  ///< --aem: CCSDS AEM of the reference body attitude
+  std::string aem;   ///< --aem: CCSDS AEM of the reference body attitude
+  std::string czml;  ///< --czml: CZML of the reference satellite, route and track
 };
 void SetupReference(CLI::App& app, ReferenceOptions& opt);
 int RunReference(const ReferenceOptions& opt);
@@ -31,6 +32,7 @@ struct CheckOptions {
   bool json = false;
   double sample_interval_s = 1.0;
   std::string geojson;  ///< --geojson: route, reference trace and worst points
+  std::string czml;     ///< --czml: CZML of the reference satellite, route, track, worst points
 };
 void SetupCheck(CLI::App& app, CheckOptions& opt);
 int RunCheck(const CheckOptions& opt);
@@ -45,6 +47,7 @@ struct SimulateOptions {
   std::string csv;
   std::string aem;      ///< --aem: CCSDS AEM of the simulated body attitude
   std::string geojson;  ///< --geojson: route and simulated trace
+  std::string czml;     ///< --czml: CZML of the simulated satellite, route and track
 };
 void SetupSimulate(CLI::App& app, SimulateOptions& opt);
 int RunSimulate(const SimulateOptions& opt);
@@ -111,6 +114,7 @@ struct RunOptions {
   bool json = false;
   bool retune = false;
   std::string geojson;  ///< --geojson: route, traces and worst points
+  std::string czml;     ///< --czml: CZML of the satellite, route, traces and worst points
 };
 void SetupRun(CLI::App& app, RunOptions& opt);
 int RunRun(const RunOptions& opt);

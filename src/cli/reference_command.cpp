@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
 #include "acsroute/io/aem.hpp"
+#include "acsroute/io/czml.hpp"
+#include "acsroute/io/geojson_output.hpp"
 #include "acsroute/io/reference_io.hpp"
 #include "acsroute/io/scenario.hpp"
 #include "acsroute/report/console_summary.hpp"
@@ -14,10 +16,16 @@ void SetupReference(CLI::App& app, ReferenceOptions& opt) {
   app.add_option("--csv", opt.csv, "write the reference time series to this CSV file");
   app.add_option("--aem", opt.aem,
                  "write the reference body attitude as a CCSDS AEM (ADM v2, KVN) to this file");
+  app.add_option("--czml", opt.czml,
+                 "write CZML for Cesium to this file: the satellite's position [m] and body "
+                 "attitude (quaternion [x, y, z, w] of R_EB) in the Earth-fixed frame (FIXED), "
+                 "the route and the reference observation point; times from epoch_utc, or from "
+                 "the nominal 2000-01-01T12:00:00Z if undated (docs/czml.md)");
 }
 
 int RunReference(const ReferenceOptions& opt) {
   CheckOutputDirectory(opt.aem, "--aem");
+  CheckOutputDirectory(opt.czml, "--czml");
   const Scenario sc = LoadScenario(opt.scenario);
   const ReferenceGenerator gen = sc.reference_generator();
   const ReferenceTrajectory traj = SynthesizeReference(gen, sc.reference_options());
@@ -26,6 +34,14 @@ int RunReference(const ReferenceOptions& opt) {
   if (!opt.aem.empty() && !traj.samples.empty())
     WriteAem(opt.aem, sc, ReferenceBodyAttitude(traj, sc.mission.spacecraft.camera),
              AemSource::kReference);
+  if (!opt.czml.empty()) {
+    CzmlContent content;
+    content.satellite =
+        ReferenceSatelliteStates(traj, sc.mission.earth, sc.mission.spacecraft.camera);
+    content.attitude_source = CzmlAttitudeSource::kReference;
+    content.reference = ReferenceGroundTrace(traj);
+    WriteCzml(opt.czml, sc, content);
+  }
   PrintJsonOrSummary(
       opt.json, [&] { return ReferenceSummaryJson(sc, traj); },
       [&] { return BuildReferenceSummary(sc, traj); });

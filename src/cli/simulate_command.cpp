@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "acsroute/io/aem.hpp"
+#include "acsroute/io/czml.hpp"
 #include "acsroute/io/geojson_output.hpp"
 #include "acsroute/io/input_error.hpp"
 #include "acsroute/io/scenario.hpp"
@@ -22,11 +23,18 @@ void SetupSimulate(CLI::App& app, SimulateOptions& opt) {
   app.add_option("--geojson", opt.geojson,
                  "write the route and the simulated observation point as GeoJSON (RFC 7946) to "
                  "this file");
+  app.add_option("--czml", opt.czml,
+                 "write CZML for Cesium to this file: the satellite's position [m] and simulated "
+                 "body attitude (quaternion [x, y, z, w] of R_EB) in the Earth-fixed frame "
+                 "(FIXED) at every output row, the route and the simulated observation point; "
+                 "times from epoch_utc, or from the nominal 2000-01-01T12:00:00Z if undated "
+                 "(docs/czml.md)");
 }
 
 int RunSimulate(const SimulateOptions& opt) {
   CheckOutputDirectory(opt.aem, "--aem");
   CheckOutputDirectory(opt.geojson, "--geojson");
+  CheckOutputDirectory(opt.czml, "--czml");
   const Scenario sc = LoadScenario(opt.scenario);
   if (!sc.mission.control_gains_given)
     throw InputError::Detail(sc.source, "control",
@@ -47,8 +55,8 @@ int RunSimulate(const SimulateOptions& opt) {
   const SimulationSummary s =
       Simulate(model, sc.mission.control, sc.simulation, [&](const SimulationRow& r) {
         if (csv) csv->Write(r);
-        if (!opt.aem.empty()) attitude.push_back(SimulatedBodyAttitude(r));
-        if (!opt.geojson.empty()) {
+        if (!opt.aem.empty() || !opt.czml.empty()) attitude.push_back(SimulatedBodyAttitude(r));
+        if (!opt.geojson.empty() || !opt.czml.empty()) {
           trace.t.push_back(r.t);
           trace.p_EoT_E.push_back(r.p_EoT_actual_E);
         }
@@ -59,8 +67,15 @@ int RunSimulate(const SimulateOptions& opt) {
     WriteAem(opt.aem, sc, attitude, AemSource::kSimulation);
   if (!opt.geojson.empty()) {
     GeoJsonContent content;
-    content.simulated = std::move(trace);
+    content.simulated = trace;
     WriteGeoJsonTraces(opt.geojson, sc, content);
+  }
+  if (!opt.czml.empty()) {
+    CzmlContent content;
+    content.satellite = SimulatedSatelliteStates(attitude, gen.earth(), gen.orbit());
+    content.attitude_source = CzmlAttitudeSource::kSimulation;
+    content.simulated = std::move(trace);
+    WriteCzml(opt.czml, sc, content);
   }
   PrintJsonOrSummary(
       opt.json, [&] { return SimulationSummaryJson(sc, sc.mission.control, s); },
