@@ -139,6 +139,7 @@ if(ACSROUTE_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(InstallDeps.CoversEveryLinkedLibrary PROPERTIES SKIP_RETURN_CODE 77)
   add_subdirectory(tests/determinism)  # scripts/determinism.sh
+  add_subdirectory(tests/cesium)       # scripts/cesium-test.sh
 endif()
 
 if(ACSROUTE_BUILD_BENCH)
