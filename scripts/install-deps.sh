@@ -32,16 +32,25 @@ packages=(
   # finds free ports (not in a minimal Debian: the fresh-machine check found it missing).
   slurm-wlm munge iproute2
 )
+# The Cesium browser test (scripts/cesium-test.sh): Node.js and npm install the pinned CesiumJS
+# and playwright-core (tests/cesium/package-lock.json, which runs on Debian 12's Node 18 and on
+# Node 20). Installed only when the command is missing: a machine with another Node.js (e.g.
+# NodeSource's, which bundles npm and conflicts with Debian's npm package) keeps its own.
+command_packages=(node:nodejs npm:npm)
 if [ "${1:-}" = "--list" ]; then  # the package list, one per line (tests/deps uses it)
   printf '%s\n' "${packages[@]}"
+  for cp in "${command_packages[@]}"; do printf '%s\n' "${cp#*:}"; done
   exit 0
 fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+for cp in "${command_packages[@]}"; do
+  command -v "${cp%%:*}" >/dev/null 2>&1 || missing+=("${cp#*:}")
+done
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#packages[@]} packages present"
+  echo "install-deps: all $((${#packages[@]} + ${#command_packages[@]})) packages present"
   exit 0
 fi
 echo "install-deps: installing ${missing[*]}"

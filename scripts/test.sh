@@ -2,7 +2,8 @@
 # Builds and runs the whole test suite: formatting check, a Release build with warnings as
 # errors (GCC), the install rules checked with a consumer project against the installed package
 # (scripts/check-install.sh, from that build), a Slurm job array of the example batch merged and
-# compared with an unsharded run (scripts/slurm-test.sh), then the same tests built by clang with
+# compared with an unsharded run (scripts/slurm-test.sh), the CZML output read by CesiumJS in headless
+# Chromium (scripts/cesium-test.sh), then the same tests built by clang with
 # AddressSanitizer + UndefinedBehaviorSanitizer (plus clang's float-cast-overflow and
 # implicit-conversion checks, cmake/Sanitizers.cmake) and libFuzzer instrumentation, the
 # determinism check across the two compilers and thread counts (scripts/determinism.sh), and
@@ -38,6 +39,9 @@ if [ "$slurm_rc" -eq 3 ]; then
 elif [ "$slurm_rc" -ne 0 ]; then
   exit "$slurm_rc"
 fi
+
+echo "== Cesium: the CZML output loaded by CesiumJS in headless Chromium"
+bash scripts/cesium-test.sh build
 
 # One clang build serves the sanitizer suite and the fuzzers: every target is instrumented with
 # -fsanitize=fuzzer-no-link and the harnesses link into it (GCC's own ASan/UBSan build is left
