@@ -42,7 +42,8 @@ std::array<double, 4> QuaternionWxyz(const Eigen::Matrix3d& R_XY);
 /// q_XY in the CCSDS ADM order [Q1, Q2, Q3, QC] (vector part, then the scalar; CCSDS 504.0-B-2
 /// table 3-3) from a quaternion of the rotation R_XY, normalised, sign chosen with QC >= 0 (the
 /// standard's recommendation, 3.2.5.3.1). The other place where Eigen's storage meets a file
-/// order; the component values are those of Eigen's (Hamilton) q_XY.
+/// order (the AEM's, and CZML's unitQuaternion [x, y, z, w], io/czml.hpp); the component values
+/// are those of Eigen's (Hamilton) q_XY.
 std::array<double, 4> QuaternionQ123C(const Eigen::Quaterniond& q_XY);
 
 }  // namespace acsroute
