@@ -17,7 +17,8 @@
 #   4. if WebGL works headless (SwiftShader), renders one frame of a Viewer with the last file
 #      and saves BUILD_DIR/cesium-test/screenshot.png.
 # Exit 0 all agree, 1 a mismatch or load error (printed), 2 bad usage or a missing tool. Kills
-# the server on exit. About 15 s with a warm npm cache.
+# the server on exit. About 40 s on 2 shared cores: npm ci ~10 s with a warm cache (only when the
+# lock file changed), most of the rest the software rendering.
 #
 # Usage: bash scripts/cesium-test.sh BUILD_DIR   (BUILD_DIR holds the acsroute executable)
 set -euo pipefail
