@@ -152,6 +152,7 @@ if(ACSROUTE_BUILD_TESTS)
                    $<TARGET_FILE:acsroute> ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(Schema.ValidatorAgreesWithTheLoader PROPERTIES SKIP_RETURN_CODE 77)
   add_subdirectory(tests/determinism)  # scripts/determinism.sh
+  add_subdirectory(tests/cesium)       # scripts/cesium-test.sh
 endif()
 
 if(ACSROUTE_BUILD_BENCH)
