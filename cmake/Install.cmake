@@ -46,3 +46,33 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/acsrouteConfigVersi
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/acsrouteConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/acsrouteConfigVersion.cmake
         DESTINATION ${ACSROUTE_INSTALL_CMAKEDIR})
+
+# The man page acsroute.1, generated from the program's help by help2man (scripts/
+# make-man-page.sh, issue 16), and the bash completion script (`acsroute completion bash`),
+# both built with the executable and installed beside it. help2man is in scripts/install-deps.sh;
+# without it the page is skipped with a notice (the build itself does not need it).
+find_program(ACSROUTE_HELP2MAN help2man)
+if(ACSROUTE_HELP2MAN)
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/acsroute.1
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/make-man-page.sh $<TARGET_FILE:acsroute>
+            ${CMAKE_CURRENT_BINARY_DIR}/acsroute.1
+    DEPENDS acsroute ${CMAKE_CURRENT_SOURCE_DIR}/scripts/make-man-page.sh
+    COMMENT "Generating the man page acsroute.1 (help2man)"
+    VERBATIM)
+  add_custom_target(acsroute_man ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/acsroute.1)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/acsroute.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "help2man not found: the man page acsroute.1 is not built (Debian: help2man)")
+endif()
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/acsroute.bash-completion
+  COMMAND bash -c "\"$0\" completion bash > \"$1\"" $<TARGET_FILE:acsroute>
+          ${CMAKE_CURRENT_BINARY_DIR}/acsroute.bash-completion
+  DEPENDS acsroute
+  COMMENT "Generating the bash completion script"
+  VERBATIM)
+add_custom_target(acsroute_bash_completion ALL
+                  DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/acsroute.bash-completion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/acsroute.bash-completion
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME acsroute)

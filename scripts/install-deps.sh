@@ -20,8 +20,9 @@ packages=(
   # python3-sgp4 is the independent SGP4 the committed test vectors come from (the test that
   # regenerates them runs it).
   liberfa-dev python3-sgp4
-  # Reports carry the SHA-256 of their input files (issue 16): OpenSSL's libcrypto.
-  libssl-dev
+  # Reports carry the SHA-256 of their input files (issue 16): OpenSSL's libcrypto. The man
+  # page is generated from the program's help by help2man (scripts/make-man-page.sh).
+  libssl-dev help2man
   # The scenario schema test (issue 16, tests/io/validate_scenario_schema.py): an independent
   # JSON Schema validator. Debian 12's python3-jsonschema 4.10 implements draft-07 fully, the
   # draft `acsroute schema` writes.

@@ -60,6 +60,9 @@ void BuildApp(CLI::App& app, CliState& state) {
                                   "print the JSON Schema (draft-07) of the scenario format, for "
                                   "editors (docs/schema.md)"),
               state.schema);
+  SetupCompletion(
+      *app.add_subcommand("completion", "print a shell completion script (bash) for acsroute"),
+      state.completion);
 
   // Every command's --help ends with its exit codes and one example (docs/cli.md has the rest).
   struct Footer {
@@ -96,6 +99,8 @@ void BuildApp(CLI::App& app, CliState& state) {
        "acsroute passes scenarios/tle-coast-example.json --days 3 --best"},
       {"schema", "0 the schema was written, 2 the output file cannot be written",
        "acsroute schema --out scenario.schema.json"},
+      {"completion", "0 the script was printed, 2 an unknown shell",
+       "acsroute completion bash > /etc/bash_completion.d/acsroute"},
       {"propagate", "0 propagated, 2 bad input",
        "acsroute propagate scenarios/paper-l1000.json --duration 6000 --csv propagation.csv"},
   };
@@ -147,6 +152,7 @@ int Dispatch(const CLI::App& app, const CliState& state) {
   if (app.got_subcommand("propagate")) return RunPropagate(state.propagate);
   if (app.got_subcommand("passes")) return RunPasses(state.passes);
   if (app.got_subcommand("schema")) return RunSchema(state.schema);
+  if (app.got_subcommand("completion")) return RunCompletion(app, state.completion);
   return kBadInput;
 }
 

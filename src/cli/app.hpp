@@ -22,6 +22,7 @@ struct CliState {
   PropagateOptions propagate;
   PassesOptions passes;
   SchemaOptions schema;
+  CompletionOptions completion;
 };
 
 /// Declares acsroute's subcommands and options on `app`, bound to the members of `state`

@@ -156,4 +156,15 @@ struct SchemaOptions {
 void SetupSchema(CLI::App& app, SchemaOptions& opt);
 int RunSchema(const SchemaOptions& opt);
 
+/// `acsroute completion SHELL` (src/cli/completion_command.cpp).
+struct CompletionOptions {
+  std::string shell;  ///< "bash"
+};
+void SetupCompletion(CLI::App& app, CompletionOptions& opt);
+/// Prints the completion script of `root` (the whole command line, built by BuildApp).
+int RunCompletion(const CLI::App& root, const CompletionOptions& opt);
+/// The bash completion script of the command line `root`: its subcommands, each one's options,
+/// file names after the options that take a value.
+std::string BashCompletionScript(const CLI::App& root);
+
 }  // namespace acsroute::cli
