@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "acsroute/math/angles.hpp"
 #include "range_boundaries.hpp"
@@ -407,6 +409,128 @@ TEST(Guidance, WorkIsEstimatedAndRefusedBeforeAnyAllocation) {
   EXPECT_THROW(SynthesizeReference(gen, ps.options), WorkLimitError);
   ps.options.work.max_reference_samples = 3001;
   EXPECT_EQ(SynthesizeReference(gen, ps.options).samples.size(), 3001u);
+}
+
+/// Points of a route about `spacing` [m] apart along it from p0 back `lead` metres and forward
+/// to the first point at or past p1 plus `lead` metres, with a waypoint exactly at p0, as
+/// geodetic lat/lon; `i0` is that waypoint's index and `p_knot` the chord-length parameter of
+/// each waypoint (SplineRoute's knots: cumulative chords on the ellipsoid).
+struct SampledRoute {
+  std::vector<LatLon> w;
+  std::vector<double> p_knot;
+  std::size_t i0 = 0;
+  std::size_t i1 = 0;  // first waypoint at or past p1
+};
+SampledRoute SampleRoute(const Ellipsoid& ell, const Route& route, double p0, double p1,
+                         double spacing, double lead) {
+  std::vector<double> ps;
+  for (double p = p0, s = 0; s < lead - 1e-9; s += spacing) {
+    p -= spacing / route.Tangent(p).norm();
+    ps.insert(ps.begin(), p);
+  }
+  SampledRoute r;
+  r.i0 = ps.size();
+  double p = p0;
+  ps.push_back(p);
+  while (p < p1) ps.push_back(p += spacing / route.Tangent(p).norm());
+  r.i1 = ps.size() - 1;
+  for (double s = 0; s < lead - 1e-9; s += spacing)
+    ps.push_back(p += spacing / route.Tangent(p).norm());
+  Eigen::Vector3d prev = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const Geodetic g = CartesianToGeodetic(ell, route.Evaluate(ps[i]).value());
+    r.w.push_back({g.lat, g.lon});
+    const Eigen::Vector3d y = GeodeticToCartesian(ell, {g.lat, g.lon, 0.0});
+    r.p_knot.push_back(i == 0 ? 0.0 : r.p_knot.back() + (y - prev).norm());
+    prev = y;
+  }
+  return r;
+}
+
+/// Largest relative differences of w_IR_R and d/dt w_IR_R between two references on the same
+/// time grid: max over samples of |w_b - w_a| / |w_a| (and the same for the derivative), with
+/// the time where each occurs.
+struct ReferenceDifference {
+  double w = 0.0, wdot = 0.0, t_w = 0.0, t_wdot = 0.0;
+  double min_wdot = INFINITY;  // [rad/s^2] smallest |wdot_a| (the relative measure's scale)
+};
+ReferenceDifference CompareReferences(const ReferenceTrajectory& a, const ReferenceTrajectory& b) {
+  ReferenceDifference d;
+  EXPECT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < std::min(a.samples.size(), b.samples.size()); ++i) {
+    const ReferenceSample &x = a.samples[i], &y = b.samples[i];
+    EXPECT_EQ(x.t, y.t);
+    const double ew = (y.w_IR_R - x.w_IR_R).norm() / x.w_IR_R.norm();
+    const double ed = (y.wdot_IR_R - x.wdot_IR_R).norm() / x.wdot_IR_R.norm();
+    if (ew > d.w) d.w = ew, d.t_w = x.t;
+    if (ed > d.wdot) d.wdot = ed, d.t_wdot = x.t;
+    d.min_wdot = std::min(d.min_wdot, x.wdot_IR_R.norm());
+  }
+  return d;
+}
+
+TEST(Guidance, SplineThroughPaperRoutePointsGivesThePaperReference) {
+  // Issue 14's acceptance test. The paper scenario (scenarios/paper-l1000.json: l = 1000, 300 s
+  // from 60 deg N, limits as there) with the analytic route (13), and with a quintic spline
+  // through points of that route 500 m apart: the reference rate w_IR_R and its derivative must
+  // agree to 1 % over the whole imaged span, ends included. The reference is
+  // parameter-independent (the p-equation absorbs the parameter), so both are compared at the
+  // same times; the spline's imaged start is the same ground point (a waypoint at the paper's
+  // p_begin, reached through AlongRouteSpan).
+  //
+  // Error budget of the spline (interior): its third derivative errs by O(h^3) relative to the
+  // route's scale, (500 m / 640 km)^3 ~ 1e-9 (the feature scale 1 / l of (13) in p is 640 km of
+  // ground), far below 1 %; what can remain is the end condition: natural ends put the third
+  // derivative to zero where the curve's is ~ 1 / (640 km)^2, an O(1) error of wdot at the
+  // start whatever the spacing.
+  PaperSetup ps(1000);
+  ps.options.min_sin_zeta = std::sqrt(3.0) / 2;  // the scenario's limit
+  const ReferenceTrajectory paper = SynthesizeReference(ps.gen(), ps.options);
+  ASSERT_FALSE(paper.failure) << paper.failure->message;
+  const Ellipsoid ell = ps.earth.ellipsoid;
+  const double p0 = ps.route.p_begin(), p1 = paper.samples.back().p;
+
+  struct Case {
+    const char* name;
+    double lead;  // [m] lead-in and lead-out beyond the imaged span
+    SplineEnds ends;
+    double max_error;  // bound on both relative differences
+  };
+  for (const Case& c : {Case{"lead-in, not-a-knot", 20e3, SplineEnds::kNotAKnot, 0.01},
+                        Case{"no lead-in, not-a-knot", 0.0, SplineEnds::kNotAKnot, 0.01},
+                        Case{"lead-in, natural", 20e3, SplineEnds::kNatural, 0.01},
+                        Case{"no lead-in, natural", 0.0, SplineEnds::kNatural, INFINITY}}) {
+    const SampledRoute sr = SampleRoute(ell, ps.route, p0, p1, 500.0, c.lead);
+    SplineRouteOptions o;
+    o.ends = c.ends;
+    const SplineRoute whole(ell, sr.w, o);
+    // The imaged span: from the waypoint at p0 to the first waypoint past p1 (the lead-out
+    // beyond it).
+    o.span = AlongRouteSpan::Metres(whole.DistanceAtParameter(sr.p_knot[sr.i0]),
+                                    whole.DistanceAtParameter(sr.p_knot[sr.i1]));
+    const SplineRoute spline(ell, sr.w, o);
+    // Same ground point at the start: the knot of the waypoint at p0, to the 1 mm of
+    // Route::Length (|dp_EoT/dp| ~ 1: ~1 mm on the ground).
+    EXPECT_NEAR(spline.p_begin(), sr.p_knot[sr.i0], 1e-2) << c.name;
+    EXPECT_LE((spline.Evaluate(spline.p_begin()).value() - ps.route.Evaluate(p0).value()).norm(),
+              1e-2)
+        << c.name;
+    const ReferenceTrajectory ref =
+        SynthesizeReference(ReferenceGenerator(ps.earth, ps.orbit, ps.camera, spline), ps.options);
+    ASSERT_FALSE(ref.failure) << c.name << ": " << ref.failure->message;
+    const ReferenceDifference d = CompareReferences(paper, ref);
+    std::printf(
+        "%-24s %zu points: max |dw|/|w| %.3g at t = %.1f s, max |dwdot|/|wdot| %.3g at "
+        "t = %.1f s (min |wdot| %.3g rad/s^2)\n",
+        c.name, sr.w.size(), d.w, d.t_w, d.wdot, d.t_wdot, d.min_wdot);
+    EXPECT_LT(d.w, c.max_error) << c.name;
+    EXPECT_LT(d.wdot, c.max_error) << c.name;
+    if (c.ends == SplineEnds::kNatural && c.lead == 0.0) {
+      // The issue's finding: natural ends make wdot wrong at the start by several per cent.
+      EXPECT_GT(d.wdot, 0.05) << c.name;
+      EXPECT_LT(d.t_wdot, 1.0) << c.name;
+    }
+  }
 }
 
 }  // namespace
