@@ -11,7 +11,8 @@
 /// interior knots, and 4 end conditions (ConditionRows). For interpolation the values are the
 /// waypoints and the conditions a block-tridiagonal system for (d, s), solved by sparse LU. The
 /// natural interpolant (y''' = y'''' = 0 at the ends) minimises the integral of (y''')^2; the
-/// not-a-knot one (fifth derivative continuous at knots 1, 2, n-3, n-2) imposes no end value.
+/// not-a-knot one (fifth derivative continuous at knots 1, 2, n-3, n-2, for n >= 6) imposes no
+/// end value.
 ///
 /// Smoothing, eq. (S1) of docs/route-smoothing.md: minimise
 ///   lambda * sum_c int w_c (y_c''')^2 dp + sum_i sum_c w_ci (y_c(p_i) - Y_ci)^2
@@ -144,26 +145,18 @@ std::vector<Row> ConditionRows(const Spacing& sp, SplineEnds ends) {
     rows.push_back(jump(i, 3));
     rows.push_back(jump(i, 4));
   }
-  const double s3a = std::pow(H[0], 3), s4a = s3a * H[0], s5a = s4a * H[0];
+  const double s3a = std::pow(H[0], 3), s4a = s3a * H[0];
   const double s3b = std::pow(H[n - 1], 3), s4b = s3b * H[n - 1];
-  if (ends == SplineEnds::kNatural) {
-    rows.push_back({{0, s3a, Third0(h[0])}});
-    rows.push_back({{0, s4a, Fourth0(h[0])}});
-    rows.push_back({{n - 2, s3b, ThirdH(h[n - 2])}});
-    rows.push_back({{n - 2, s4b, FourthH(h[n - 2])}});
-  } else if (n >= 6) {
+  if (ends == SplineEnds::kNotAKnot && n >= 6) {
     // Not-a-knot: no fifth-derivative jump at knots 1, 2 and n-3, n-2 (distinct for n >= 6).
     for (const std::size_t i : {std::size_t{1}, std::size_t{2}, n - 3, n - 2})
       rows.push_back(jump(i, 5));
   } else {
-    // 3 to 5 points: one polynomial (no fifth-derivative jump at any interior knot) of degree
-    // n - 1 (derivatives of orders n..5 zero at the first knot): the interpolating polynomial.
-    for (std::size_t i = 1; i + 1 < n; ++i) rows.push_back(jump(i, 5));
-    for (std::size_t order = n; order <= 5; ++order) {
-      if (order == 3) rows.push_back({{0, s3a, Third0(h[0])}});
-      if (order == 4) rows.push_back({{0, s4a, Fourth0(h[0])}});
-      if (order == 5) rows.push_back({{0, s5a, Fifth(h[0])}});
-    }
+    // Natural, and not-a-knot's fallback for 3 to 5 points: y''' = y'''' = 0 at both ends.
+    rows.push_back({{0, s3a, Third0(h[0])}});
+    rows.push_back({{0, s4a, Fourth0(h[0])}});
+    rows.push_back({{n - 2, s3b, ThirdH(h[n - 2])}});
+    rows.push_back({{n - 2, s4b, FourthH(h[n - 2])}});
   }
   return rows;
 }

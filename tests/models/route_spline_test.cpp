@@ -296,27 +296,20 @@ TEST(SplineRoute, NotAKnotEndsConvergeAtTheEnds) {
   EXPECT_GT(n10, 1e3 * e10);
 }
 
-TEST(SplineRoute, FewWaypointsGiveTheInterpolatingPolynomial) {
-  // 4 and 5 points with not-a-knot ends: the interpolating cubic and quartic (one polynomial
-  // over every interval: coefficients of interval 1 are those of interval 0 re-expanded at
-  // t = h0, and the degree-(n-1) coefficient is the top one).
+TEST(SplineRoute, FewWaypointsFallBackToNaturalEnds) {
+  // 4 and 5 points: not-a-knot needs two free knots at each end (n >= 6); below that the
+  // default is the natural spline (the smoothest interpolant; a hand-drawn waypoints-example
+  // of 5 points keeps its curve), bit for bit.
   for (const std::size_t n : {std::size_t{4}, std::size_t{5}}) {
     std::vector<LatLon> w =
         Deg({{10.0, 20.0}, {10.7, 21.1}, {11.9, 21.6}, {12.5, 23.0}, {12.9, 24.2}});
     w.resize(n);
-    const SplineRoute r(Ellipsoid::Wgs84(), w);
-    const std::vector<double>& knots = Access::knots(r);
-    for (const auto coef : {&Access::LatCoef, &Access::LonCoef}) {
-      const std::array<double, 6>& c = (*coef)(r, 0);
-      const double h = knots[n - 1];
-      double scale = 0.0;
-      for (int k = 1; k <= 5; ++k) scale = std::max(scale, std::abs(c[k]) * std::pow(h, k));
-      for (std::size_t k = n; k <= 5; ++k)
-        EXPECT_NEAR(c[k] * std::pow(h, k), 0.0, 1e-11 * scale) << "n = " << n << " c" << k;
-      // Interval 0's polynomial at the last knot is the last waypoint (one polynomial).
-      const Eigen::Vector3d last =
-          GeodeticToCartesian(Ellipsoid::Wgs84(), {w.back().lat, w.back().lon, 0.0});
-      EXPECT_LE((Access::EvaluateInterval(r, 0, knots[n - 1]).value() - last).norm(), 1e-6);
+    SplineRouteOptions natural;
+    natural.ends = SplineEnds::kNatural;
+    const SplineRoute a(Ellipsoid::Wgs84(), w), b(Ellipsoid::Wgs84(), w, natural);
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      EXPECT_EQ(Access::LatCoef(a, i), Access::LatCoef(b, i)) << n << " " << i;
+      EXPECT_EQ(Access::LonCoef(a, i), Access::LonCoef(b, i)) << n << " " << i;
     }
   }
 }

@@ -91,8 +91,9 @@ enum class SplineEnds {
   /// Default. Not-a-knot: the fifth derivative is continuous at the two knots next to each end,
   /// so the first three and the last three intervals are each one quintic. No derivative value
   /// is imposed at an end: a spline through samples of a smooth curve converges to it at the
-  /// ends with the interior's order (third derivative O(h^3)). For 3 to 5 waypoints (too few to
-  /// free two knots at each end) the spline is the interpolating polynomial of degree n - 1.
+  /// ends with the interior's order (measured: third derivative O(h^4) at the end). With 3 to 5
+  /// waypoints there are not two knots to free at each end, and too few points to determine an
+  /// end's derivatives: there the natural conditions (the smoothest interpolant) are used.
   kNotAKnot,
   /// Natural: third and fourth derivatives zero at both ends (the variational end conditions of
   /// the interpolant of least integral of (y''')^2; the only end conditions before issue 14).
