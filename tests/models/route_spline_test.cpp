@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <nlopt.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -630,6 +631,140 @@ TEST(SplineRouteSmoothing, CoordinatePrecisionToleranceIsTheRoundingBoxHalfDiago
   }
   EXPECT_THROW(CoordinatePrecisionTolerance(ell, -1, 0.0), std::invalid_argument);
   EXPECT_THROW(CoordinatePrecisionTolerance(ell, 16, 0.0), std::invalid_argument);
+}
+
+/// The constrained problem the penalised fit approximates: the spline through knot values z of
+/// least energy (S2) subject to |X(z_i) - X(w_i)| <= tol at every waypoint, solved with NLopt's
+/// SLSQP over u = (z - w) / (tol / a) (O(1) variables), gradients by central differences (the
+/// energy is quadratic in z: exact to rounding).
+struct ConstrainedFit {
+  double energy = 0.0, max_deviation = 0.0;
+  nlopt::result result = nlopt::FAILURE;
+};
+ConstrainedFit SolveConstrained(const Ellipsoid& ell, const std::vector<LatLon>& w, double tol,
+                                const std::vector<LatLon>& start, double energy_scale) {
+  const std::size_t n = w.size();
+  const double q = tol / ell.a;  // [rad] per unit of u
+  auto knots = [&](const std::vector<double>& u) {
+    std::vector<LatLon> z(n);
+    for (std::size_t i = 0; i < n; ++i)
+      z[i] = {w[i].lat + q * u[2 * i], w[i].lon + q * u[2 * i + 1]};
+    return z;
+  };
+  auto energy = [&](const std::vector<double>& u) {
+    return SplineRoute(ell, knots(u)).fit().energy / energy_scale;
+  };
+  struct Data {
+    decltype(energy)* f;
+  } data{&energy};
+  nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(2 * n));
+  opt.set_min_objective(
+      [](const std::vector<double>& u, std::vector<double>& g, void* d) {
+        auto& f = *static_cast<Data*>(d)->f;
+        if (!g.empty()) {
+          std::vector<double> v = u;
+          for (std::size_t j = 0; j < u.size(); ++j) {
+            v[j] = u[j] + 1e-3;
+            const double fp = f(v);
+            v[j] = u[j] - 1e-3;
+            g[j] = (fp - f(v)) / 2e-3;
+            v[j] = u[j];
+          }
+        }
+        return f(u);
+      },
+      &data);
+  // |X(z_i) - X(w_i)|^2 / tol^2 - 1 <= 0: to first order |(M du_lat, N cos du_lon)|^2 q^2 / tol^2,
+  // evaluated exactly; gradient by central differences in the two variables of point i.
+  struct Point {
+    const Ellipsoid* ell;
+    LatLon w;
+    double q, tol;
+    std::size_t i;
+  };
+  std::vector<Point> pts;
+  for (std::size_t i = 0; i < n; ++i) pts.push_back({&ell, w[i], q, tol, i});
+  for (Point& p : pts)
+    opt.add_inequality_constraint(
+        [](const std::vector<double>& u, std::vector<double>& g, void* d) {
+          const Point& p = *static_cast<Point*>(d);
+          auto c = [&](double a, double b) {
+            const Eigen::Vector3d x = GeodeticToCartesian(*p.ell, {p.w.lat, p.w.lon, 0.0});
+            const Eigen::Vector3d y =
+                GeodeticToCartesian(*p.ell, {p.w.lat + p.q * a, p.w.lon + p.q * b, 0.0});
+            return (y - x).squaredNorm() / (p.tol * p.tol) - 1.0;
+          };
+          const double a = u[2 * p.i], b = u[2 * p.i + 1];
+          if (!g.empty()) {
+            std::fill(g.begin(), g.end(), 0.0);
+            g[2 * p.i] = (c(a + 1e-6, b) - c(a - 1e-6, b)) / 2e-6;
+            g[2 * p.i + 1] = (c(a, b + 1e-6) - c(a, b - 1e-6)) / 2e-6;
+          }
+          return c(a, b);
+        },
+        &p, 1e-9);
+  opt.set_xtol_rel(1e-10);
+  opt.set_ftol_rel(1e-12);
+  opt.set_maxeval(400);
+  std::vector<double> u(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    u[2 * i] = (start[i].lat - w[i].lat) / q;
+    u[2 * i + 1] = (start[i].lon - w[i].lon) / q;
+  }
+  double f = 0.0;
+  ConstrainedFit out;
+  try {
+    out.result = opt.optimize(u, f);
+  } catch (const std::exception&) {
+    out.result = nlopt::FAILURE;  // roundoff-limited: u holds the last iterate
+  }
+  const std::vector<LatLon> z = knots(u);
+  out.energy = SplineRoute(ell, z).fit().energy;
+  for (std::size_t i = 0; i < n; ++i)
+    out.max_deviation =
+        std::max(out.max_deviation, (GeodeticToCartesian(ell, {z[i].lat, z[i].lon, 0.0}) -
+                                     GeodeticToCartesian(ell, {w[i].lat, w[i].lon, 0.0}))
+                                        .norm());
+  return out;
+}
+
+TEST(SplineRouteSmoothing, PenalisedFitAgainstTheConstrainedOptimum) {
+  // The criterion is "the smoothest curve within the tolerance of every waypoint"; the
+  // penalised spline at the lambda where the largest deviation equals the tolerance is feasible
+  // but not that optimum (the optimum is a penalised spline with one weight per waypoint, zero
+  // where the disc constraint is inactive). Compared here on 40 rounded paper-route points 25 km
+  // apart: SLSQP started at the penalised fit finds a feasible curve only 1.4 % lower in energy
+  // (it stops there: the same iterate after 400 and after 8000 evaluations). That is what this
+  // test pins: the constrained search ends feasible, at most at the penalised energy, and
+  // within 10 % of it. It is evidence, not a bound (SLSQP's stopping point is no proof of
+  // optimality; a dual bound would need the convex QCQP solved to optimality).
+  const Ellipsoid ell = Ellipsoid::Krasovsky1940();
+  const std::vector<LatLon> w = Rounded(PaperPoints(25e3, 60, 52), 2);
+  ASSERT_GE(w.size(), 20u);
+  const double tol = CoordinatePrecisionTolerance(ell, 2, w);
+  SplineRouteOptions o;
+  o.tolerance_m = tol;
+  const SplineRoute pen(ell, w, o);
+  ASSERT_EQ(pen.fit().outcome, SplineFitReport::Outcome::kToleranceMet);
+  std::vector<LatLon> start;
+  const std::vector<double>& knots = Access::knots(pen);
+  for (const double p : knots) {
+    const Geodetic g = CartesianToGeodetic(ell, pen.Evaluate(p).value());
+    start.push_back({g.lat, g.lon});
+  }
+  // The penalised fit's energy measured the same way as the constrained one's (the spline
+  // through its own knot values: the same curve, weights at the fitted latitudes).
+  const double e_pen = SplineRoute(ell, start).fit().energy;
+  const ConstrainedFit con = SolveConstrained(ell, w, tol, start, e_pen);
+  std::printf(
+      "penalised vs constrained on %zu points, tol %.6g m: energy %.4g vs %.4g 1/m^3 "
+      "(ratio %.3g), max deviation %.6g vs %.6g m, nlopt result %d\n",
+      w.size(), tol, e_pen, con.energy, e_pen / con.energy, pen.fit().max_deviation_m,
+      con.max_deviation, static_cast<int>(con.result));
+  EXPECT_GT(con.result, 0);
+  EXPECT_LE(con.max_deviation, tol * (1 + 1e-6));
+  EXPECT_LE(con.energy, e_pen * (1 + 1e-6));
+  EXPECT_LT(e_pen / con.energy, 1.1);
 }
 
 // ---- The imaged sub-span ----
