@@ -526,7 +526,11 @@ KnotData SmoothToTolerance(const Ellipsoid& ell, const std::vector<double>& knot
       side = 1;
     }
   }
-  return finish(std::move(a.k), std::pow(10.0, a.s), SplineFitReport::Outcome::kToleranceMet);
+  // Equality to the stated precision, or (not observed) a bracket collapsed on rounding noise.
+  const bool met = -a.f <= SplineFitReport::kRelativePrecision * tol;
+  return finish(
+      std::move(a.k), std::pow(10.0, a.s),
+      met ? SplineFitReport::Outcome::kToleranceMet : SplineFitReport::Outcome::kSmoothestSearched);
 }
 
 }  // namespace

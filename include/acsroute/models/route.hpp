@@ -135,10 +135,13 @@ struct SplineRouteOptions {
 /// What the fit of a SplineRoute did: the numbers `route.smoothing` reports.
 struct SplineFitReport {
   enum class Outcome {
-    kInterpolated,       ///< tolerance 0: the interpolating spline (lambda = 0)
-    kToleranceMet,       ///< max deviation == tolerance to kRelativePrecision (and <= it)
-    kQuadraticLimit,     ///< the least-squares quadratic (lambda = inf) is within the tolerance
-    kSmoothestSearched,  ///< still inside the tolerance at the largest lambda searched
+    kInterpolated,    ///< tolerance 0: the interpolating spline (lambda = 0)
+    kToleranceMet,    ///< max deviation == tolerance to kRelativePrecision (and <= it)
+    kQuadraticLimit,  ///< the least-squares quadratic (lambda = inf) is within the tolerance
+    /// Inside the tolerance without equality to kRelativePrecision: still inside at the largest
+    /// lambda searched, or (not observed) the root bracket collapsed; max_deviation_m says how
+    /// close.
+    kSmoothestSearched,
   };
   /// Relative precision of "max deviation == tolerance" for kToleranceMet.
   static constexpr double kRelativePrecision = 1e-6;
@@ -147,7 +150,7 @@ struct SplineFitReport {
   double max_deviation_m = 0.0;         ///< [m] largest |r(p_i) - w_i| over the waypoints i (chord)
   std::size_t max_deviation_index = 0;  ///< waypoint index i where it occurs
   /// Penalty weight relative to the mean knot spacing hbar: lambda / hbar^5 in (S1) of
-  /// docs/route-smoothing.md (0: interpolation, inf: the quadratic limit).
+  /// docs/route-smoothing.md (0: interpolation, +inf: the quadratic limit; JSON has no inf).
   double lambda = 0.0;
   /// [1/m^3] integral over the curve of |d^3 r/dp^3|^2, r in local north/east metres (S2).
   double energy = 0.0;
@@ -167,7 +170,8 @@ std::string SplineFitOutcomeName(SplineFitReport::Outcome outcome);
 /// SplineRouteOptions::span inside [0, curve_end()]; Evaluate works on the whole curve.
 /// Throws std::invalid_argument for fewer than kMinSplineWaypoints points, repeated consecutive
 /// points, points within 1e-6 rad of a pole (longitude undefined there), a negative or
-/// non-finite tolerance, or a span outside the curve or empty.
+/// non-finite tolerance, or a span outside the curve or empty; std::runtime_error if a
+/// smoothing solve fails (not observed).
 class SplineRoute final : public Route {
  public:
   SplineRoute(const Ellipsoid& ell, std::vector<LatLon> waypoints,
