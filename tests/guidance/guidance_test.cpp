@@ -533,5 +533,55 @@ TEST(Guidance, SplineThroughPaperRoutePointsGivesThePaperReference) {
   }
 }
 
+TEST(Guidance, SmoothingRoundedWaypointsRestoresTheReferenceAcceleration) {
+  // Issue 14's complaint: interpolated digitising noise becomes curvature, and the angular
+  // acceleration (the feed-forward torque J dw/dt) explodes. Points of the paper route 5 km
+  // apart rounded to 0.01 deg (a 1.1 km quantum): the interpolant's reference has a largest
+  // |d/dt w_IR_R| many times the analytic route's; the smoothing spline at the rounding's own
+  // tolerance (CoordinatePrecisionTolerance) brings it back to the analytic one's order.
+  PaperSetup ps(1000);  // min_sin_zeta 0.5: the interpolant's wiggles turn the tangent
+  const ReferenceTrajectory paper = SynthesizeReference(ps.gen(), ps.options);
+  ASSERT_FALSE(paper.failure) << paper.failure->message;
+  const Ellipsoid ell = ps.earth.ellipsoid;
+  SampledRoute sr =
+      SampleRoute(ell, ps.route, ps.route.p_begin(), paper.samples.back().p, 5e3, 20e3);
+  for (LatLon& x : sr.w) {
+    x.lat = std::round(x.lat * kDegPerRad * 100) / 100 * kRadPerDeg;
+    x.lon = std::round(x.lon * kDegPerRad * 100) / 100 * kRadPerDeg;
+  }
+  auto max_wdot = [&](const Route& route) {
+    const ReferenceTrajectory t =
+        SynthesizeReference(ReferenceGenerator(ps.earth, ps.orbit, ps.camera, route), ps.options);
+    EXPECT_FALSE(t.failure) << route.Describe() << ": " << (t.failure ? t.failure->message : "");
+    double m = 0.0;
+    for (const ReferenceSample& s : t.samples) m = std::max(m, s.wdot_IR_R.norm());
+    return m;
+  };
+  SplineRouteOptions o;
+  // The imaged span starts at the (rounded) waypoint nearest the paper's start, after 20 km of
+  // lead-in, measured along the interpolant; on the smoothing spline the same distance lands
+  // within about the tolerance of it (no matter here: only the peak is compared).
+  o.span = AlongRouteSpan::Metres(SplineRoute(ell, sr.w).DistanceAtParameter(sr.p_knot[sr.i0]),
+                                  AlongRouteSpan::kCurveEnd);
+  const SplineRoute interp(ell, sr.w, o);
+  o.tolerance_m = CoordinatePrecisionTolerance(ell, 2, sr.w);
+  const SplineRoute smooth(ell, sr.w, o);
+  const double a_paper = [&] {
+    double m = 0.0;
+    for (const ReferenceSample& s : paper.samples) m = std::max(m, s.wdot_IR_R.norm());
+    return m;
+  }();
+  const double a_interp = max_wdot(interp), a_smooth = max_wdot(smooth);
+  std::printf(
+      "max |d/dt w_IR_R| [rad/s^2]: analytic %.4g, interpolant of 0.01-deg points %.4g, "
+      "smoothing spline (tol %.4g m, max deviation %.4g m at waypoint %zu) %.4g\n",
+      a_paper, a_interp, smooth.fit().tolerance_m, smooth.fit().max_deviation_m,
+      smooth.fit().max_deviation_index, a_smooth);
+  // Measured: 5.44e-5 (analytic), 1.75 (interpolant: 3e4 times), 4.79e-5 (smoothing).
+  EXPECT_GT(a_interp, 1e3 * a_paper);
+  EXPECT_LT(a_smooth, 1.5 * a_paper);
+  EXPECT_GT(a_smooth, 0.5 * a_paper);
+}
+
 }  // namespace
 }  // namespace acsroute
