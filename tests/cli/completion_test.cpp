@@ -26,9 +26,10 @@ namespace fs = std::filesystem;
 
 // The words bash offers after `words` (the last one being completed), from the script.
 std::string Complete(const fs::path& script, const std::string& words) {
-  const std::string cmd = "bash -c 'source " + script.string() + "; COMP_WORDS=(" + words +
-                          "); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _acsroute; "
-                          "printf \"%s\\n\" \"${COMPREPLY[@]}\" | sort | tr \"\\n\" \" \"'";
+  const std::string cmd =
+      "bash -c 'source " + script.string() + "; COMP_WORDS=(" + words +
+      "); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _acsroute; "
+      "for w in \"${COMPREPLY[@]}\"; do echo \"$w\"; done | sort | tr \"\\n\" \" \"'";
   return RunShell(cmd).out;
 }
 
