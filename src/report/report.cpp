@@ -68,6 +68,8 @@ body { font-family: "DejaVu Sans", system-ui, -apple-system, "Segoe UI", Arial, 
        color: #1f2328; background: #ffffff; max-width: 1000px; margin: 0 auto;
        padding: 16px 24px 40px; line-height: 1.45; font-size: 15px; }
 body.wide { max-width: 1400px; }
+body.wide table { width: 100%; }
+body.wide td.num { white-space: normal; }
 h1 { font-size: 1.6em; margin: 0.3em 0 0.1em; }
 h2 { font-size: 1.25em; border-bottom: 1px solid var(--line); padding-bottom: 0.2em;
      margin-top: 1.8em; }
