@@ -382,7 +382,20 @@ ReportSection ChecksSection(const Scenario& sc, const FeasibilityResult& f) {
                 {},
                 {},
                 {}};
+  // A reference that stops at its first sample (a geometry failure at the start) leaves the
+  // checks along it (curvature, wheels) without a single evaluation: "not evaluated", not a
+  // failure at 0 against the limit.
+  const bool no_samples = f.series.t.empty();
+  const auto along_reference = [](const Check& c) {
+    return c.name == "curvature" || c.name.rfind("torque_", 0) == 0 ||
+           c.name.rfind("momentum_", 0) == 0;
+  };
   for (const Check& c : f.checks) {
+    if (no_samples && along_reference(c)) {
+      t.rows.push_back({c.name, "-", N(c.limit), c.unit, "-", "not evaluated", "-", "-", "-"});
+      t.row_status.push_back(ReportStatus::kNone);
+      continue;
+    }
     std::string lat = "-", lon = "-";
     if (c.worst_p_EoT_E.norm() > 0) {
       const Geodetic g = CartesianToGeodetic(sc.mission.earth.ellipsoid, c.worst_p_EoT_E);
@@ -401,6 +414,13 @@ ReportSection ChecksSection(const Scenario& sc, const FeasibilityResult& f) {
     if (!c.passed && !c.reason.empty())
       s.blocks.push_back(
           ReportParagraph{c.reason, c.hard ? ReportStatus::kFail : ReportStatus::kWarn});
+  if (no_samples) {
+    s.blocks.push_back(ReportParagraph{
+        "The curvature screen (sec. 3.5) and the wheel checks were not evaluated: the reference "
+        "has no sample to evaluate them on (it stops at its start).",
+        {}});
+    return s;
+  }
   s.blocks.push_back(ReportParagraph{
       fmt::format("Curvature screen (sec. 3.5): omega_max = {}, bound (12) = {} (radius >= {}); "
                   "max route curvature {}. The screen {} the exact torque checks.",

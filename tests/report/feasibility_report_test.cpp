@@ -277,6 +277,27 @@ TEST(FeasibilityReport, GeometryFailureGivesAReadableReportWithoutPlotsOfNothing
   }
   const test_util::HtmlCheck c = test_util::CheckHtml(RenderHtml(d));
   EXPECT_EQ(c.error, "");
+  // Nothing was evaluated along a reference without samples: the wheel checks and the curvature
+  // screen say so instead of failing at 0 against their limits, and no "agrees" sentence.
+  ASSERT_TRUE(b.r.check.series.t.empty());
+  const ReportSection& checks = Section(d, "checks");
+  const ReportTable* t = nullptr;
+  for (const ReportBlock& blk : checks.blocks)
+    if (const auto* tt = std::get_if<ReportTable>(&blk)) t = tt;
+  ASSERT_NE(t, nullptr);
+  int not_evaluated = 0;
+  for (std::size_t i = 0; i < t->rows.size(); ++i) {
+    const std::string& name = t->rows[i][0];
+    if (name == "curvature" || name.rfind("torque_", 0) == 0 || name.rfind("momentum_", 0) == 0) {
+      EXPECT_EQ(t->rows[i][5], "not evaluated") << name;
+      EXPECT_EQ(t->row_status[i], ReportStatus::kNone) << name;
+      ++not_evaluated;
+    }
+  }
+  EXPECT_EQ(not_evaluated, 7);  // the curvature screen and 3 + 3 wheel checks
+  const std::string text = AllParagraphs(checks);
+  EXPECT_EQ(text.find("agrees"), std::string::npos) << text;
+  EXPECT_NE(text.find("not evaluated"), std::string::npos) << text;
 }
 
 TEST(FeasibilityReport, HtmlParsesHasEverySectionAndPlotAndNoUrlsOrNonFiniteText) {
