@@ -48,11 +48,7 @@ int RunCheck(const CheckOptions& opt) {
       WriteGeoJsonTraces(opt.geojson, sc, content);
     }
     if (!opt.czml.empty()) {
-      CzmlContent content;
-      content.satellite =
-          ReferenceSatelliteStates(traj, sc.mission.earth, sc.mission.spacecraft.camera);
-      content.attitude_source = CzmlAttitudeSource::kReference;
-      content.reference = ReferenceGroundTrace(traj);
+      CzmlContent content = ReferenceCzmlContent(sc, traj);
       content.checks = &r.checks;
       WriteCzml(opt.czml, sc, content);
     }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "acsroute/io/geojson_output.hpp"
 #include "acsroute/io/input_error.hpp"
 #include "commands.hpp"
 
@@ -25,6 +26,15 @@ void PrintJsonOrSummary(bool json, const std::function<nlohmann::json()>& make_j
     fmt::print("{}\n", make_json().dump(2));
   else
     fmt::print("{}", RenderText(make_summary()));
+}
+
+CzmlContent ReferenceCzmlContent(const Scenario& sc, const ReferenceTrajectory& traj) {
+  CzmlContent content;
+  content.satellite =
+      ReferenceSatelliteStates(traj, sc.mission.earth, sc.mission.spacecraft.camera);
+  content.attitude_source = CzmlAttitudeSource::kReference;
+  content.reference = ReferenceGroundTrace(traj);
+  return content;
 }
 
 int FinishBatchOutputs(const BatchOutcome& outcome, const BatchReportInfo& info,

@@ -11,6 +11,7 @@
 
 #include "acsroute/batch/batch.hpp"
 #include "acsroute/batch/batch_report.hpp"
+#include "acsroute/io/czml.hpp"
 #include "acsroute/report/report.hpp"
 
 namespace acsroute::cli {
@@ -28,6 +29,11 @@ void CheckOutputDirectory(const std::string& path, const std::string& flag);
 /// Only the chosen one is built.
 void PrintJsonOrSummary(bool json, const std::function<nlohmann::json()>& make_json,
                         const std::function<ReportDocument()>& make_summary);
+
+/// The CZML content of a reference alone (`reference --czml`, `check --czml`): the satellite
+/// with the reference's body attitude and the reference's observation point; the caller adds
+/// the checks' worst points where it has them.
+CzmlContent ReferenceCzmlContent(const Scenario& sc, const ReferenceTrajectory& traj);
 
 /// The end of `batch` and `merge`: writes the batch report into `out` (WriteBatchReport), prints
 /// the four files written, and returns the exit code of the rows (2 if any is an error row, else

@@ -35,12 +35,7 @@ int RunReference(const ReferenceOptions& opt) {
     WriteAem(opt.aem, sc, ReferenceBodyAttitude(traj, sc.mission.spacecraft.camera),
              AemSource::kReference);
   if (!opt.czml.empty()) {
-    CzmlContent content;
-    content.satellite =
-        ReferenceSatelliteStates(traj, sc.mission.earth, sc.mission.spacecraft.camera);
-    content.attitude_source = CzmlAttitudeSource::kReference;
-    content.reference = ReferenceGroundTrace(traj);
-    WriteCzml(opt.czml, sc, content);
+    WriteCzml(opt.czml, sc, ReferenceCzmlContent(sc, traj));
   }
   PrintJsonOrSummary(
       opt.json, [&] { return ReferenceSummaryJson(sc, traj); },

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "acsroute/io/atomic_file.hpp"
+#include "acsroute/io/escape.hpp"
 #include "acsroute/io/reference_io.hpp"
 #include "acsroute/models/time.hpp"
 
@@ -50,29 +51,6 @@ std::string Interval(const Scenario& sc, double t0, double t1) {
   return CzmlTime(sc, t0) + "/" + CzmlTime(sc, t1);
 }
 
-std::string Html(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string Number(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "n/a"; }
 
 json GroundPolyline(const std::string& id, const std::string& name, const std::string& description,
@@ -98,7 +76,7 @@ json TrackPolyline(const Scenario& sc, const std::string& id, const std::string&
   const std::string description = fmt::format(
       "{}: {} points, t = {} s to {} s ({} to {}); positions p_EoT_E in the "
       "Earth-fixed frame E [m], on the scenario's ellipsoid.",
-      Html(what), points.size(), Number(trace.t[kept.front()]), Number(trace.t[kept.back()]),
+      EscapeHtml(what), points.size(), Number(trace.t[kept.front()]), Number(trace.t[kept.back()]),
       CzmlTime(sc, trace.t[kept.front()]), CzmlTime(sc, trace.t[kept.back()]));
   return GroundPolyline(id, what, description, points, color, 2.0);
 }
@@ -220,7 +198,7 @@ json CzmlDocument(const Scenario& sc, const CzmlContent& content) {
     packets.push_back(
         {{"id", "satellite"},
          {"name", sc.name + " satellite"},
-         {"description", fmt::format("{} {} samples, t = {} s to {} s.", Html(attitude_text),
+         {"description", fmt::format("{} {} samples, t = {} s to {} s.", EscapeHtml(attitude_text),
                                      kept.size(), Number(ts0), Number(ts1))},
          {"availability", Interval(sc, ts0, ts1)},
          {"position",
@@ -310,9 +288,9 @@ json CzmlDocument(const Scenario& sc, const CzmlContent& content) {
           "<tr><th>limit</th><td>{} {}</td></tr><tr><th>margin</th><td>{}</td></tr>"
           "<tr><th>passed</th><td>{}</td></tr><tr><th>hard</th><td>{}</td></tr>"
           "<tr><th>t</th><td>{} s ({})</td></tr></table>",
-          Html(c.name), Number(c.value), Html(c.unit), Number(c.limit), Html(c.unit), margin,
-          c.passed ? "yes" : "NO", c.hard ? "yes" : "no (estimate)", Number(c.worst_t),
-          CzmlTime(sc, c.worst_t));
+          EscapeHtml(c.name), Number(c.value), EscapeHtml(c.unit), Number(c.limit),
+          EscapeHtml(c.unit), margin, c.passed ? "yes" : "NO", c.hard ? "yes" : "no (estimate)",
+          Number(c.worst_t), CzmlTime(sc, c.worst_t));
       const json color = c.passed ? Rgba(60, 200, 60) : Rgba(230, 40, 40);
       packets.push_back(
           {{"id", "check-" + c.name},

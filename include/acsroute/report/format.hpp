@@ -9,10 +9,9 @@
 #include <string_view>
 #include <vector>
 
-namespace acsroute {
+#include "acsroute/io/escape.hpp"  // EscapeHtml, for the renderers
 
-/// Escapes & < > " ' for HTML/SVG text and attribute values.
-std::string EscapeHtml(std::string_view text);
+namespace acsroute {
 
 /// Escapes text for a Markdown paragraph or table cell: backslash, `*_[]<>` and backticks are
 /// backslash-escaped, '|' becomes "\|" and newlines become spaces (a cell is one line).
