@@ -223,11 +223,11 @@ TEST(ScenarioSchema, ClosedAndHalfOpenRanges) {
 TEST(ScenarioSchema, VariantsBecomeIfConstThenWithTheOtherKeysRefused) {
   const ordered_json orbit = SchemaOf(ScenarioSchema(), "orbit");
   EXPECT_EQ(orbit["properties"]["type"]["enum"],
-            json({"circular", "keplerian", "kepler_j2", "tle"}));
+            ordered_json({"circular", "keplerian", "kepler_j2", "tle"}));
   const ordered_json& circular = ThenOf(orbit, "type", "circular");
   EXPECT_EQ(circular["properties"]["eccentricity"], false);
   EXPECT_FALSE(circular["properties"].contains("radius_m"));
-  EXPECT_EQ(circular["required"], json({"inclination_deg"}));
+  EXPECT_EQ(circular["required"], ordered_json({"inclination_deg"}));
   // Exactly one of radius_m and altitude_m: a oneOf of the two required sets.
   EXPECT_NE(
       circular.dump().find(R"({"oneOf":[{"required":["radius_m"]},{"required":["altitude_m"]}]})"),
@@ -235,7 +235,7 @@ TEST(ScenarioSchema, VariantsBecomeIfConstThenWithTheOtherKeysRefused) {
   // The discriminator is required for a variant unless it is the section's default one.
   for (const ordered_json& part : orbit["allOf"])
     if (part.contains("if")) {
-      EXPECT_EQ(part["if"]["required"], json({"type"}));
+      EXPECT_EQ(part["if"]["required"], ordered_json({"type"}));
     }
   const ordered_json earth = SchemaOf(ScenarioSchema(), "earth");
   for (const ordered_json& part : earth["allOf"]) {
@@ -250,13 +250,14 @@ TEST(ScenarioSchema, DatedOnlyKeysAreRefusedWithoutEpoch) {
   const ordered_json schema = ScenarioSchema();
   const ordered_json* dating = nullptr;
   for (const ordered_json& part : schema["allOf"])
-    if (part.contains("if") && part["if"] == json({{"required", {"epoch_utc"}}})) dating = &part;
+    if (part.contains("if") && part["if"] == ordered_json({{"required", {"epoch_utc"}}}))
+      dating = &part;
   ASSERT_NE(dating, nullptr);
   const ordered_json& undated = (*dating)["else"]["properties"];
   EXPECT_EQ(undated["limits"]["properties"]["min_sun_elevation_deg"], false);
   EXPECT_EQ(undated["imaging"]["properties"]["start_utc"], false);
   EXPECT_EQ(undated["earth"]["properties"]["ut1_minus_utc_s"], false);
-  EXPECT_EQ(undated["orbit"]["properties"]["type"], json({{"not", {{"enum", {"tle"}}}}}));
+  EXPECT_EQ(undated["orbit"]["properties"]["type"], ordered_json({{"not", {{"enum", {"tle"}}}}}));
   const ordered_json& dated = (*dating)["then"]["properties"];
   EXPECT_EQ(dated["earth"]["properties"]["greenwich_angle_deg"], false);
   EXPECT_FALSE(dated.contains("limits"));
