@@ -408,6 +408,70 @@ LatLon ReadLatLon(const json& v, const std::string& file, const std::string& pat
   return {ll[0] * kRadPerDeg, ll[1] * kRadPerDeg};
 }
 
+// The decimal places a coordinate was written with [deg], from its value: the digits after the
+// point of its fixed 10-decimal form without trailing zeros (degrees -> radians -> degrees moves
+// the value by an ulp, which the 10 decimals absorb; more than 10 decimals count as 10).
+int DecimalsOf(double deg) {
+  std::string t = fmt::format("{:.10f}", std::abs(deg));
+  while (!t.empty() && t.back() == '0') t.pop_back();
+  const std::size_t dot = t.find('.');
+  return dot == std::string::npos ? 0 : static_cast<int>(t.size() - dot - 1);
+}
+
+// Where a SplineRoute constructor's std::invalid_argument belongs: the imaged span's key for
+// the messages about the span ("imaged start", "imaged end"), else the waypoints' key.
+std::string SplineErrorKey(const Section& s, const std::string& message,
+                           const std::string& waypoints_key) {
+  const bool start = message.find("imaged start") != std::string::npos;
+  const bool end = message.find("imaged end") != std::string::npos;
+  if (start) return s.Has("start_fraction") ? "start_fraction" : "start_m";
+  if (end) return s.Has("end_fraction") ? "end_fraction" : "end_m";
+  return waypoints_key;
+}
+
+// The spline options of a waypoint or GeoJSON route (docs/route-smoothing.md): `smoothing`
+// (tolerance_m, default from the coordinates' precision: the most decimals any coordinate has,
+// since a trailing zero is not written), `ends`, and the imaged span (start_m/end_m or the
+// fractions).
+SplineRouteOptions ParseSplineOptions(const Section& s, const SectionSpec& spec,
+                                      const Ellipsoid& ell, const std::vector<LatLon>& w) {
+  SplineRouteOptions o;
+  o.ends = s.Choice(spec["ends"]) == "natural" ? SplineEnds::kNatural : SplineEnds::kNotAKnot;
+  if (const auto sm = s.OptionalChild("smoothing")) {
+    const SectionSpec& smspec = RouteSmoothingKeys();
+    sm->AllowOnly(smspec);
+    if (const auto tol = sm->OptionalNumber(smspec["tolerance_m"])) {
+      o.tolerance_m = *tol;
+    } else {
+      int decimals = 0;
+      for (const LatLon& p : w)
+        decimals =
+            std::max({decimals, DecimalsOf(p.lat * kDegPerRad), DecimalsOf(p.lon * kDegPerRad)});
+      o.tolerance_m = CoordinatePrecisionTolerance(ell, std::min(decimals, 10), w);
+    }
+  }
+  s.AtMostOne("start_m", "start_fraction");
+  s.AtMostOne("end_m", "end_fraction");
+  s.AtMostOne("start_m", "end_fraction");
+  s.AtMostOne("start_fraction", "end_m");
+  if (s.Has("start_fraction") || s.Has("end_fraction")) {
+    const double f0 = s.Number(spec["start_fraction"]);
+    const double f1 = s.Number(spec["end_fraction"]);
+    if (!(f0 < f1))
+      throw s.Error(s.Has("end_fraction") ? "end_fraction" : "start_fraction",
+                    fmt::format("end_fraction above start_fraction ({})", Num(f0)),
+                    fmt::format("{} .. {}", Num(f0), Num(f1)));
+    o.span = AlongRouteSpan::Fractions(f0, f1);
+  } else if (s.Has("start_m") || s.Has("end_m")) {
+    const double m0 = s.Number(spec["start_m"]);
+    const std::optional<double> m1 = s.OptionalNumber(spec["end_m"]);
+    if (m1 && !(m0 < *m1))
+      throw s.Error("end_m", fmt::format("a distance above start_m ({} m)", Num(m0)), Num(*m1));
+    o.span = AlongRouteSpan::Metres(m0, m1 ? *m1 : AlongRouteSpan::kCurveEnd);
+  }
+  return o;
+}
+
 std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
                                         const std::filesystem::path& base_dir) {
   // "start": "auto" (every type): the imaging start is chosen by the tool (ParseScenario).
@@ -452,10 +516,13 @@ std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
     std::vector<LatLon> w;
     for (std::size_t i = 0; i < pts.size(); ++i)
       w.push_back(ReadLatLon(pts[i], s.file(), JsonPathIndex(path, i)));
+    const SplineRouteOptions options = ParseSplineOptions(s, spec, ell, w);
     try {
-      return std::make_shared<SplineRoute>(ell, std::move(w));
+      return std::make_shared<SplineRoute>(ell, std::move(w), options);
     } catch (const std::invalid_argument& e) {
-      throw s.Detail("points_deg", e.what());
+      throw s.Detail(SplineErrorKey(s, e.what(), "points_deg"), e.what());
+    } catch (const std::runtime_error& e) {
+      throw s.Detail("smoothing", e.what());
     }
   }
 
@@ -474,10 +541,15 @@ std::shared_ptr<const Route> ParseRoute(const Section& s, const Ellipsoid& ell,
       throw s.Error("file",
                     fmt::format("a LineString of at least {} positions", kMinSplineWaypoints),
                     fmt::format("{} in {}", w.size(), route_path.string()));
+    const SplineRouteOptions options = ParseSplineOptions(s, spec, ell, w);
     try {
-      return std::make_shared<SplineRoute>(ell, std::move(w));
+      return std::make_shared<SplineRoute>(ell, std::move(w), options);
     } catch (const std::invalid_argument& e) {
+      const std::string key = SplineErrorKey(s, e.what(), "file");
+      if (key != "file") throw s.Detail(key, e.what());
       throw s.Detail("file", fmt::format("{}: {}", route_path.string(), e.what()));
+    } catch (const std::runtime_error& e) {
+      throw s.Detail("smoothing", e.what());
     }
   }
 

@@ -367,6 +367,23 @@ const SectionSpec& SatelliteKeys() {
   return spec;
 }
 
+const SectionSpec& RouteSmoothingKeys() {
+  static const SectionSpec spec = [] {
+    SectionSpec s;
+    s.path = "route.smoothing";
+    s.description =
+        "smoothing of a waypoint route to a tolerance (docs/route-smoothing.md): the smoothest "
+        "quintic within tolerance_m of every waypoint";
+    s.keys = {
+        Num("tolerance_m", Range::AtLeast(0), json(),
+            "largest distance of the curve from a waypoint [m]; 0: interpolation; absent: half a "
+            "unit in the last decimal place of the coordinates (their rounding)"),
+    };
+    return s;
+  }();
+  return spec;
+}
+
 const SectionSpec& RouteKeys() {
   static const SectionSpec spec = [] {
     SectionSpec s;
@@ -401,16 +418,45 @@ const SectionSpec& RouteKeys() {
         LoaderOnly(
             Typed("to_deg", KeyType::kLatLon, "end [latitude, longitude], latitude first [deg]"),
             "not coincident with or (nearly) antipodal to from_deg"),
+        Obj("smoothing", RouteSmoothingKeys(),
+            "smooth the waypoints to a tolerance instead of interpolating them"),
+        Choice("ends", {"not_a_knot", "natural"}, "not_a_knot",
+               "spline end conditions: not-a-knot (no derivative imposed; natural below 6 "
+               "waypoints) or natural (third and fourth derivatives zero)"),
+        LoaderOnly(Num("start_m", Range::AtLeast(0), 0.0,
+                       "where imaging starts, along the route from its first waypoint [m]"),
+                   "below end_m and the route's length"),
+        LoaderOnly(Num("end_m", Range::Above(0), json(),
+                       "where the route ends, along it from its first waypoint [m]; absent: "
+                       "its last waypoint"),
+                   "above start_m, at most the route's length"),
+        LoaderOnly(Num("start_fraction", Range::ClosedOpen(0, 1), 0.0,
+                       "where imaging starts, as a fraction of the route's length"),
+                   "below end_fraction"),
+        LoaderOnly(Num("end_fraction", Range::OpenClosed(0, 1), 1.0,
+                       "where the route ends, as a fraction of the route's length"),
+                   "above start_fraction"),
     };
     s.discriminator = "type";
     s.variants = {
         Var("paper",
             {"type", "alpha_rad", "k", "l", "start_latitude_deg", "end_latitude_deg", "start"},
             {"alpha_rad", "k", "l", "start_latitude_deg"}),
-        Var("waypoints", {"type", "points_deg", "start"}, {"points_deg"}),
-        Var("geojson", {"type", "file", "start"}, {"file"}),
+        Var("waypoints",
+            {"type", "points_deg", "start", "smoothing", "ends", "start_m", "end_m",
+             "start_fraction", "end_fraction"},
+            {"points_deg"}),
+        Var("geojson",
+            {"type", "file", "start", "smoothing", "ends", "start_m", "end_m", "start_fraction",
+             "end_fraction"},
+            {"file"}),
         Var("geodesic", {"type", "from_deg", "to_deg", "start"}, {"from_deg", "to_deg"}),
     };
+    // Along-route positions are given in metres or as fractions, not both.
+    s.rules = {{KeyRule::kAtMostOne, "start_m", "start_fraction", ""},
+               {KeyRule::kAtMostOne, "end_m", "end_fraction", ""},
+               {KeyRule::kAtMostOne, "start_m", "end_fraction", ""},
+               {KeyRule::kAtMostOne, "start_fraction", "end_m", ""}};
     return s;
   }();
   return spec;

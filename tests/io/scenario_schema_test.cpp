@@ -82,9 +82,11 @@ TEST(ScenarioSchema, EveryDeclaredKeyIsInTheSchemaWithADescription) {
       ++keys;
     }
   }
-  // 18 sections; the count moves only when a key is added or removed (then update it).
-  EXPECT_EQ(ScenarioSections().size(), 18u);
-  EXPECT_EQ(keys, 157u);
+  // 19 sections; the count moves only when a key is added or removed (then update it). Issue 14
+  // added route.smoothing (tolerance_m) and route's ends, start_m, end_m, start_fraction,
+  // end_fraction: 18 + 1 sections, 157 + 7 keys.
+  EXPECT_EQ(ScenarioSections().size(), 19u);
+  EXPECT_EQ(keys, 164u);
 }
 
 // The key tables against the format's documentation, an independent list: every key in the

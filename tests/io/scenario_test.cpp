@@ -1063,3 +1063,91 @@ TEST(ScenarioDatedTest, TleOrbitIsSgp4InTheGcrs) {
 
 }  // namespace
 }  // namespace acsroute
+
+namespace acsroute {
+namespace {
+
+// route.smoothing, route.ends and the imaged span (issue 14, docs/route-smoothing.md).
+json WaypointDoc() {
+  json doc = ValidDoc();
+  doc["route"] = json::parse(R"({"type": "waypoints", "points_deg": [[60.17, -4.96],
+      [59.5, -4.6], [58.8, -4.2], [58.1, -3.8], [57.4, -3.3], [56.7, -2.8], [56.0, -2.2]]})");
+  return doc;
+}
+
+const SplineRoute& Spline(const Scenario& sc) {
+  const auto* s = dynamic_cast<const SplineRoute*>(sc.mission.route.get());
+  EXPECT_NE(s, nullptr);
+  return *s;
+}
+
+TEST(ScenarioTest, RouteSmoothingDefaultsToTheCoordinatesRoundingAndTakesAGivenTolerance) {
+  // Without "smoothing": interpolation, as before.
+  EXPECT_EQ(Spline(Parse(WaypointDoc())).fit().outcome, SplineFitReport::Outcome::kInterpolated);
+  // "smoothing": {}: the tolerance of 2 decimals (the most any coordinate has here: 60.17).
+  json doc = WaypointDoc();
+  doc["route"]["smoothing"] = json::object();
+  const Scenario sc = Parse(doc);
+  std::vector<LatLon> w;
+  for (const auto& p : doc["route"]["points_deg"])
+    w.push_back({p[0].get<double>() * kRadPerDeg, p[1].get<double>() * kRadPerDeg});
+  const double expected = CoordinatePrecisionTolerance(sc.mission.earth.ellipsoid, 2, w);
+  EXPECT_DOUBLE_EQ(Spline(sc).fit().tolerance_m, expected);
+  EXPECT_LE(Spline(sc).fit().max_deviation_m, expected);
+  // A given tolerance is used as is; 0 is interpolation.
+  doc["route"]["smoothing"]["tolerance_m"] = 100;
+  EXPECT_DOUBLE_EQ(Spline(Parse(doc)).fit().tolerance_m, 100);
+  doc["route"]["smoothing"]["tolerance_m"] = 0;
+  EXPECT_EQ(Spline(Parse(doc)).fit().outcome, SplineFitReport::Outcome::kInterpolated);
+  doc["route"]["smoothing"]["tolerance_m"] = -1;
+  EXPECT_EQ(ErrorOf(doc).path, "route.smoothing.tolerance_m");
+  doc["route"]["smoothing"] = json::parse(R"({"tolerance": 5})");
+  const Caught typo = ErrorOf(doc);
+  EXPECT_EQ(typo.path.rfind("route.smoothing", 0), 0u) << typo.path;
+  EXPECT_NE(typo.what.find("tolerance_m"), std::string::npos) << typo.what;  // did you mean
+}
+
+TEST(ScenarioTest, RouteImagedSpanInMetresOrFractionsMapsToTheDistancesAlongTheCurve) {
+  json doc = WaypointDoc();
+  doc["route"]["start_m"] = 10000;
+  doc["route"]["end_m"] = 300000;
+  const Scenario sc = Parse(doc);
+  const SplineRoute& r = Spline(sc);
+  // The parameter found by Newton on the arc length: to 1e-6 relative (route-smoothing.md).
+  EXPECT_NEAR(r.DistanceAtParameter(r.p_begin()), 10000, 1e-6 * 10000);
+  EXPECT_NEAR(r.DistanceAtParameter(r.p_end()), 300000, 1e-6 * 300000);
+  json f = WaypointDoc();
+  f["route"]["start_fraction"] = 0.25;
+  f["route"]["end_fraction"] = 0.5;
+  const Scenario sf = Parse(f);  // kept: the route lives in the scenario
+  const SplineRoute& rf = Spline(sf);
+  EXPECT_NEAR(rf.DistanceAtParameter(rf.p_begin()), 0.25 * rf.curve_length(),
+              1e-6 * rf.curve_length());
+  EXPECT_NEAR(rf.DistanceAtParameter(rf.p_end()), 0.5 * rf.curve_length(),
+              1e-6 * rf.curve_length());
+  // Metres and fractions are not mixed; a span beyond the curve names its key.
+  json mixed = WaypointDoc();
+  mixed["route"]["start_m"] = 1000;
+  mixed["route"]["end_fraction"] = 0.5;
+  EXPECT_NE(ErrorOf(mixed).what.find("at most one of 'start_m' and 'end_fraction'"),
+            std::string::npos);
+  json beyond = WaypointDoc();
+  beyond["route"]["end_m"] = 1e7;
+  EXPECT_EQ(ErrorOf(beyond).path, "route.end_m");
+  json reversed = WaypointDoc();
+  reversed["route"]["start_m"] = 5000;
+  reversed["route"]["end_m"] = 4000;
+  EXPECT_EQ(ErrorOf(reversed).path, "route.end_m");
+  // The natural ends on request; keys of the paper route refuse these.
+  json natural = WaypointDoc();
+  natural["route"]["ends"] = "natural";
+  EXPECT_EQ(Spline(Parse(natural)).options().ends, SplineEnds::kNatural);
+  json paper = ValidDoc();
+  paper["route"]["start_m"] = 5;
+  const Caught other = ErrorOf(paper);
+  EXPECT_NE(other.what.find("start_m"), std::string::npos) << other.what;
+  EXPECT_NE(other.what.find("\"type\": \"paper\""), std::string::npos) << other.what;
+}
+
+}  // namespace
+}  // namespace acsroute

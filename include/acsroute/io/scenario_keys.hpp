@@ -15,23 +15,24 @@ namespace acsroute {
 
 /// The top level of a scenario file.
 const SectionSpec& ScenarioTopKeys();
-const SectionSpec& EarthKeys();         ///< "earth"
-const SectionSpec& OrbitKeys();         ///< "orbit" (variants by "type")
-const SectionSpec& OmmKeys();           ///< "orbit.omm", a CCSDS OMM in JSON
-const SectionSpec& SatelliteKeys();     ///< "satellite"
-const SectionSpec& CameraKeys();        ///< "satellite.camera"
-const SectionSpec& WheelsKeys();        ///< "satellite.wheels"
-const SectionSpec& RouteKeys();         ///< "route" (variants by "type")
-const SectionSpec& ImagingKeys();       ///< "imaging"
-const SectionSpec& LimitsKeys();        ///< "limits"
-const SectionSpec& DisturbancesKeys();  ///< "disturbances"
-const SectionSpec& AerodynamicKeys();   ///< "disturbances.aerodynamic"
-const SectionSpec& TargetsKeys();       ///< "targets"
-const SectionSpec& BlurKeys();          ///< "targets.blur"
-const SectionSpec& ControlKeys();       ///< "control"
-const SectionSpec& TuningKeys();        ///< "tuning"
-const SectionSpec& SimulationKeys();    ///< "simulation" (variants by "wheels")
-const SectionSpec& PropagationKeys();   ///< "propagation"
+const SectionSpec& EarthKeys();           ///< "earth"
+const SectionSpec& OrbitKeys();           ///< "orbit" (variants by "type")
+const SectionSpec& OmmKeys();             ///< "orbit.omm", a CCSDS OMM in JSON
+const SectionSpec& SatelliteKeys();       ///< "satellite"
+const SectionSpec& CameraKeys();          ///< "satellite.camera"
+const SectionSpec& WheelsKeys();          ///< "satellite.wheels"
+const SectionSpec& RouteKeys();           ///< "route" (variants by "type")
+const SectionSpec& RouteSmoothingKeys();  ///< "route.smoothing"
+const SectionSpec& ImagingKeys();         ///< "imaging"
+const SectionSpec& LimitsKeys();          ///< "limits"
+const SectionSpec& DisturbancesKeys();    ///< "disturbances"
+const SectionSpec& AerodynamicKeys();     ///< "disturbances.aerodynamic"
+const SectionSpec& TargetsKeys();         ///< "targets"
+const SectionSpec& BlurKeys();            ///< "targets.blur"
+const SectionSpec& ControlKeys();         ///< "control"
+const SectionSpec& TuningKeys();          ///< "tuning"
+const SectionSpec& SimulationKeys();      ///< "simulation" (variants by "wheels")
+const SectionSpec& PropagationKeys();     ///< "propagation"
 
 /// Every section of the format, the top level first, each parent before its children.
 std::vector<const SectionSpec*> ScenarioSections();
