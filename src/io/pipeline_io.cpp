@@ -51,7 +51,9 @@ json PredictionJson(const Prediction& p) {
   j["rate_error_bound_rad_s"] = w;
   j["attitude_error_bound_paper_rad"] = ap;
   j["rate_error_bound_paper_rad_s"] = wp;
-  j["torque_bound_Nm"] = Vec(p.torque);
+  // Per wheel (3, or 4 for a pyramid): not through Vec, whose Vector3d would drop the 4th wheel
+  // (and assert in a debug build).
+  j["torque_bound_Nm"] = detail::JsonVector(p.torque);
   j["bandwidth_rad_s"] = Num(p.bandwidth);
   return j;
 }
