@@ -17,6 +17,8 @@ using nlohmann::json;
 
 // Non-finite numbers become null, as in every other output (json_number.hpp).
 json Num(double v) { return detail::JsonNumber(v); }
+// A body-axis vector (3 components). Per-wheel vectors (WheelVector: 3, or 4 for a pyramid) go
+// through detail::JsonVector directly: a Vector3d parameter would drop a 4th wheel.
 json Vec(const Eigen::Vector3d& v) { return detail::JsonVector(v); }
 
 }  // namespace
@@ -136,12 +138,13 @@ json PipelineResultJson(const Scenario& sc, const PipelineResult& r, bool timing
   j["confirmation"] = c;
   if (r.problem) {
     const TuningProblem& p = *r.problem;
-    j["disturbance_envelope"] = {{"environment_Nm", Vec(p.envelope_environment)},
-                                 {"inertia_error_Nm", Vec(p.envelope_inertia_error)},
-                                 {"zoh_Nm", Vec(p.envelope_zoh)},
-                                 {"safety_factor", Num(p.options.safety_factor)},
-                                 {"M_max_Nm", Vec(p.M_max)},
-                                 {"feedforward_torque_Nm", Vec(p.feedforward_torque)}};
+    j["disturbance_envelope"] = {
+        {"environment_Nm", Vec(p.envelope_environment)},
+        {"inertia_error_Nm", Vec(p.envelope_inertia_error)},
+        {"zoh_Nm", Vec(p.envelope_zoh)},
+        {"safety_factor", Num(p.options.safety_factor)},
+        {"M_max_Nm", Vec(p.M_max)},
+        {"feedforward_torque_Nm", detail::JsonVector(p.feedforward_torque)}};  // per wheel
   } else {
     j["disturbance_envelope"] = nullptr;
   }
