@@ -353,7 +353,9 @@ namespace {
 // The sweep axes the table groups by: the targets (one section per combination), then the
 // disturbance level (rows ordered by it within a section).
 bool IsTargetAxis(const std::string& name) {
-  return name == "max_displacement_m" || name == "max_image_velocity_error_m_s";
+  // The shorthand axes whose patch sets the "targets" section (ShorthandPatch, one list).
+  const std::optional<json> patch = ShorthandPatch(name, 1.0);
+  return patch && patch->contains("targets");
 }
 constexpr const char* kDisturbanceAxis = "safety_factor";
 
